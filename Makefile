@@ -1,0 +1,50 @@
+# Superquadric drum DEM on LIGGGHTS 3.8.0.
+#   make        set up everything (deps, build/liggghts) and run the main job
+#   make test   run every test
+# See README.md.
+SHELL := /bin/bash
+BUILD   := build
+LIGGGHTS_ROOT := $(BUILD)/LIGGGHTS-PUBLIC-3.8.0
+VENV    := .venv
+PYTHON  := $(VENV)/bin/python
+NP      ?= 2
+JOBS    ?= $(shell nproc)
+
+# Open MPI refuses to run as root unless told; containers and CI run as root.
+ifeq ($(shell id -u),0)
+export OMPI_ALLOW_RUN_AS_ROOT := 1
+export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
+endif
+
+PATCH_FILES := $(shell find liggghts_src_patch -type f)
+
+.PHONY: all deps liggghts test test-python smoke clean distclean
+all: deps liggghts smoke
+
+deps: $(VENV)/.requirements.installed
+$(VENV)/.requirements.installed: requirements.txt mk/deps.sh
+	sh mk/deps.sh $(VENV)
+
+$(BUILD)/.fetched: mk/fetch_liggghts.sh
+	sh mk/fetch_liggghts.sh $(BUILD)
+	touch $@
+
+$(BUILD)/.patched: $(BUILD)/.fetched $(PATCH_FILES)
+	sh liggghts_src_patch/apply.sh $(LIGGGHTS_ROOT)
+	touch $@
+
+liggghts: deps $(BUILD)/.patched
+	@$(MAKE) --no-print-directory -j$(JOBS) -f mk/liggghts.mk \
+	  SRC_DIR=$(LIGGGHTS_ROOT)/src OBJ_DIR=$(BUILD)/obj EXE=$(BUILD)/liggghts
+
+test: liggghts
+	$(PYTHON) -m pytest -q tests
+
+smoke: liggghts
+	cd tests/decks && mpirun -np $(NP) ../../$(BUILD)/liggghts -in in.smoke_superquadric -log none -echo none
+
+clean:
+	rm -rf $(BUILD)/obj $(BUILD)/liggghts $(BUILD)/.patched $(LIGGGHTS_ROOT) $(BUILD)/.fetched
+
+distclean: clean
+	rm -rf $(BUILD) $(VENV) results
