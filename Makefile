@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts test test-python smoke clean distclean
+.PHONY: all deps liggghts test test-cpp smoke clean distclean
 all: deps liggghts smoke
 
 deps: $(VENV)/.requirements.installed
@@ -37,11 +37,20 @@ liggghts: deps $(BUILD)/.patched
 	@$(MAKE) --no-print-directory -j$(JOBS) -f mk/liggghts.mk \
 	  SRC_DIR=$(LIGGGHTS_ROOT)/src OBJ_DIR=$(BUILD)/obj EXE=$(BUILD)/liggghts
 
-test: liggghts
+# C++ kernel tests (GoogleTest) build against the add-on headers only, not LIGGGHTS.
+test: liggghts test-cpp
 	$(PYTHON) -m pytest -q tests
 
+test-cpp: deps
+	@if [ -f tests/cpp/CMakeLists.txt ]; then \
+	  cmake -S tests/cpp -B $(BUILD)/tests-cpp -DCMAKE_BUILD_TYPE=Release >/dev/null && \
+	  cmake --build $(BUILD)/tests-cpp -j$(JOBS) && \
+	  ctest --test-dir $(BUILD)/tests-cpp --output-on-failure; fi
+
+# A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts
-	cd tests/decks && mpirun -np $(NP) ../../$(BUILD)/liggghts -in in.smoke_superquadric -log none -echo none
+	mkdir -p $(BUILD)/smoke
+	cd $(BUILD)/smoke && mpirun -np $(NP) ../liggghts -in ../../tests/decks/in.two_particle_collision -log log.liggghts
 
 clean:
 	rm -rf $(BUILD)/obj $(BUILD)/liggghts $(BUILD)/.patched $(LIGGGHTS_ROOT) $(BUILD)/.fetched
