@@ -13,25 +13,33 @@ Geometry (SI units, metres)
 
 Inscribed vs circumscribed polygon
 ----------------------------------
-Default (inscribed): the vertices lie ON the circle of radius R; the flat
-facets are inside the circle, their mid-lines at the apothem R*cos(pi/N).
-The mesh never reaches beyond radius R, but a particle resting against a
-facet centre is displaced towards the axis by the sagitta R*(1-cos(pi/N)),
-and the cross-section area is smaller than pi R^2 by about
-2 pi^2/(3 N^2) (relative).
+Default (inscribed): the vertices lie ON the circle of radius R and the
+flat facets lie inside it, their mid-lines at the apothem R*cos(pi/N).
+No part of the wall is farther than R from the axis; all deviations are
+inward, up to the sagitta R*(1-cos(pi/N)) at the facet mid-lines. The
+cross-section area is short of pi R^2 by about 2 pi^2/(3 N^2) (relative).
 
 ``--circumscribe``: the vertices lie at R/cos(pi/N), so every facet is
-tangent to the circle of radius R at its mid-line; the minimum wall
-distance from the axis is exactly R, i.e. the analytic cylinder is
-entirely inside the mesh and a particle touching a facet centre sits
-exactly where it would against the analytic cylinder.  Deviations are
-outward only (at most R*(1/cos(pi/N)-1), at the vertices/edges), and the
-area error is +pi^2/(3 N^2), half the inscribed one.  For contact against
-an analytic cylinder of radius R the circumscribed polygon is the better
-match; the inscribed one is the conservative choice when nothing may
-stick out beyond R (e.g. a drum that must fit inside a box of half-width
-R).  Either way the error is of the order of the sagitta, which for the
-project's defaults (N=96) is 2.7e-4 R, far below a particle radius.
+tangent to the circle of radius R along its mid-line. The minimum wall
+distance from the axis is then exactly R: the analytic cylinder lies
+entirely inside the mesh, and a particle touching a facet centre sits
+exactly where it would against the analytic cylinder. All deviations are
+outward, up to R*(1/cos(pi/N)-1) at the vertices, and the area error is
++pi^2/(3 N^2), half the size of the inscribed one. For contact distance
+at the facets and for the enclosed area (fill level) the circumscribed
+polygon is the closer match to an analytic cylinder of radius R.
+
+Tradeoff: the vertices are the points farthest from the axis, so a
+particle at rest at the bottom of the drum settles into a vertex, where
+it touches two facets. There, a sphere of radius r has its centre at
+(apothem - r)/cos(pi/N) from the axis. Inscribed this gives R - r/cos(pi/N),
+within r*(1/cos(pi/N)-1) of the analytic R - r, which is nearly exact.
+Circumscribed it gives (R - r)/cos(pi/N), about one sagitta too far out.
+With LIGGGHTS 3.8.0, D=0.2 m, N=96 and r=4 mm, the measured resting
+centre radius was 0.0959987 m inscribed and 0.0960522 m circumscribed;
+the analytic value is 0.096 m plus the elastic overlap of about 8e-7 m.
+Either way the error is at most about one sagitta. For N=96 that is
+5.4e-4 R, i.e. 54 um for D=0.2 m, far below a particle radius.
 
 "Sagitta" here is always the maximum radial deviation of the polygon from
 the nominal circle: r_v*(1-cos(pi/N)) with r_v the vertex radius, i.e.
@@ -48,11 +56,14 @@ cap (z=L).  The stored facet normals are the same vectors, normalised.
 All shared vertices are bit-identical, so with ``--caps both`` the mesh is
 closed and every edge is used exactly twice, once in each direction.
 
-Output: ASCII STL written with Python's shortest round-trip float repr
-(so z = L is written exactly as given, matching a periodic box [0, L] in
-a LIGGGHTS deck), or binary STL via numpy-stl (float32; z is rounded
-towards the inside of [0, L]).  ``--format auto`` (default) writes ASCII
-unless that exceeds 200 kB.
+Output: ASCII STL written with Python's shortest round-trip float repr,
+so z = L is written exactly as given and matches a periodic box [0, L]
+in a LIGGGHTS deck. (numpy-stl's own ASCII writer goes through float32;
+it writes 0.05 as 0.0500000007, and LIGGGHTS then warns "Not all nodes of
+fix mesh inside simulation box".) The other option is binary STL via
+numpy-stl, in float32, with z rounded towards the inside of [0, L].
+``--format auto`` (default) writes ASCII unless that exceeds 200 kB. The
+--check step and the tests reload files with numpy-stl's ``Mesh``.
 """
 
 from __future__ import annotations
@@ -61,10 +72,10 @@ import argparse
 import io
 import math
 import os
-import struct
 import sys
 
 import numpy as np
+from stl import Mode
 from stl import mesh as stl_mesh
 
 ASCII_LIMIT_BYTES = 200_000
@@ -175,8 +186,9 @@ def build_triangles(diameter: float, length: float, segments: int,
         t1 = np.stack([x[k1], y[k1], np.full(n, z[j + 1])], axis=1)
         # quad (b0, b1, t1, t0); seen from the axis these orders are CCW,
         # so (v1-v0)x(v2-v0) points to -r (inward).
-        tris.append(np.stack([b0, t1, b1], axis=1))
-        tris.append(np.stack([b0, t0, t1], axis=1))
+        lower = np.stack([b0, t1, b1], axis=1)
+        upper = np.stack([b0, t0, t1], axis=1)
+        tris.append(np.stack([lower, upper], axis=1).reshape(-1, 3, 3))   # quad by quad
         parts += [0] * (2 * n)
     if caps in ("both", "bottom"):
         c = np.zeros((n, 3))
@@ -264,7 +276,7 @@ def write_stl(tris: np.ndarray, path: str, fmt: str, name: str, length: float) -
             with open(tmp, "wb") as fh:
                 # header must not start with "solid" (LIGGGHTS/numpy-stl
                 # would treat the file as ASCII); numpy-stl's does not.
-                m.save(path, fh=fh, mode=stl_mesh.stl.Mode.BINARY, update_normals=False)
+                m.save(path, fh=fh, mode=Mode.BINARY, update_normals=False)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
