@@ -1,0 +1,91 @@
+"""Every deck in inputs/ runs at tiny scale with np 1 and np 2 and each model value."""
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import REPO
+
+INPUTS = REPO / "inputs"
+MESHES = REPO / "meshes"
+
+# a few hundred to a few thousand steps of each stage
+TINY_DRUM = dict(N=40, D=0.1, L=0.02, mesh=MESHES / "drum_D100_L20_shell.stl", E=1e7,
+                 fill_time=0.02, settle_time=0.005, revolutions=0.01, rpm=40, dump_every_s=0.001)
+TINY_VALIDATION = dict(N=40, fill_time=0.0015, settle_time=0.0005, revolutions=0.0005, rpm=40,
+                       dump_every_s=0.0001)
+TINY_PACKING = dict(N=40, W=0.02, H=0.16, fill_time=0.02, settle_time=0.01)
+
+
+def sigma_for(model):
+    return dict(sigma=1, n=2) if model == "sphere" else dict(sigma=1.5)
+
+
+def read_last_frame(path):
+    header = path.read_text().splitlines()[8].split()[2:]
+    return pd.read_csv(path, sep=r"\s+", skiprows=9, header=None, names=header, usecols=range(len(header)))
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+@pytest.mark.parametrize("model", ["stock", "sphere"])
+def test_drum_periodic_stages_run(liggghts, tmp_path, model, np_ranks):
+    out = tmp_path / "out"
+    proc = liggghts(INPUTS / "in.drum_periodic", np=np_ranks, root=REPO, out=out, model=model,
+                    **TINY_DRUM, **sigma_for(model))
+    assert "fill: inserted 40 of 40 particles" in proc.stdout
+    assert (out / "settled.restart").exists()
+    dumps = sorted(out.glob("dump.*.txt"))
+    assert len(dumps) >= 2
+    frame = read_last_frame(dumps[-1])
+    assert len(frame) == 40
+    assert set(frame["type"]) == {2, 3}, "the colour stage splits the bed into types 2 and 3"
+    radius = np.hypot(frame["x"], frame["y"])
+    assert radius.max() < 0.05, "particles stay inside the drum"
+    info = dict(line.split(maxsplit=1) for line in (out / "run_info.txt").read_text().splitlines())
+    assert info["model"] == model and int(info["particles"]) == 40
+
+    resumed = liggghts(INPUTS / "in.drum_periodic", np=np_ranks, root=REPO, out=out, model=model,
+                       start="rotate", **TINY_DRUM, **sigma_for(model))
+    assert "fill:" not in resumed.stdout, "start=rotate resumes from settled.restart"
+    assert "rotate: 0.01 revolutions" in resumed.stdout
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+def test_drum_validation_runs_closed_drum(liggghts, tmp_path, np_ranks):
+    out = tmp_path / "out"
+    proc = liggghts(INPUTS / "in.drum_validation", np=np_ranks, root=REPO, out=out, **TINY_VALIDATION)
+    assert "fill: inserted 40 of 40 particles" in proc.stdout
+    a, c = map(float, re.search(r"shape: a = b = (\S+) m, c = (\S+) m", proc.stdout).groups())
+    assert (a, c) == (pytest.approx(0.0025, rel=1e-12), pytest.approx(0.005, rel=1e-12)), "Table 1: 2a = 5 mm, 2c = 10 mm"
+    frame = read_last_frame(sorted(out.glob("dump.*.txt"))[-1])
+    assert len(frame) == 40
+    assert frame["z"].between(0.0, 0.02).all(), "the end caps keep particles in the drum"
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+@pytest.mark.parametrize("model", ["stock", "sphere"])
+def test_packing_writes_bed(liggghts, tmp_path, model, np_ranks):
+    out = tmp_path / "out"
+    proc = liggghts(INPUTS / "in.packing", np=np_ranks, root=REPO, out=out, model=model,
+                    **TINY_PACKING, **sigma_for(model))
+    assert "fill: inserted 40 of 40 particles" in proc.stdout
+    bed = read_last_frame(out / "bed.txt")
+    assert len(bed) == 40
+    assert (bed["z"] > 0).all()
+
+
+def test_dt_above_rayleigh_fraction_warns(liggghts, tmp_path):
+    proc = liggghts(INPUTS / "in.packing", root=REPO, out=tmp_path / "out", dt=5e-5, **TINY_PACKING)
+    assert "WARNING: dt = 5e-05 s exceeds 0.1 x the Rayleigh time" in proc.stdout
+
+
+@pytest.mark.parametrize("variables, message", [
+    (dict(model="sphere", sigma=1.5), "ERROR: model sphere needs sigma = 1 and n = 2 (got sigma = 1.5, n = 2)"),
+    (dict(model="addon"), "ERROR: model addon is not available in this build yet"),
+])
+def test_bad_model_choice_is_a_clear_error(liggghts, tmp_path, variables, message):
+    proc = liggghts(INPUTS / "in.drum_periodic", check=False, root=REPO, out=tmp_path / "out",
+                    **{**TINY_DRUM, **variables})
+    assert proc.returncode != 0
+    assert message in proc.stdout
