@@ -18,8 +18,8 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts test test-cpp smoke clean distclean
-all: deps liggghts smoke
+.PHONY: all deps liggghts demo study test test-cpp smoke clean distclean
+all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
 $(VENV)/.requirements.installed: requirements.txt mk/deps.sh
@@ -46,6 +46,16 @@ test-cpp: deps
 	  cmake -S tests/cpp -B $(BUILD)/tests-cpp -DCMAKE_BUILD_TYPE=Release >/dev/null && \
 	  cmake --build $(BUILD)/tests-cpp -j$(JOBS) && \
 	  ctest --test-dir $(BUILD)/tests-cpp --output-on-failure; fi
+
+# The main job: a small drum on NP ranks, then results/demo/{lacey.csv,lacey.png,
+# snapshots.png,energy.png,summary.json}. MODEL=stock|sphere|addon.
+demo: liggghts
+	NP=$(NP) PYTHON=$(PYTHON) sh mk/demo.sh results/demo
+
+# The paper's sweeps as a resumable job list; SCALE=demo|paper, NP ranks.
+SCALE ?= demo
+study: liggghts
+	$(PYTHON) mk/study.py run --scale $(SCALE) --np $(NP)
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts

@@ -1,0 +1,32 @@
+#!/bin/sh
+# The main job: a small periodic drum of sigma = 1.5 spheroids, then its Lacey
+# curve, mixing rate, snapshots and energies in OUT (default results/demo).
+#   mk/demo.sh [OUT] [-var NAME VALUE ...]   (env: NP ranks, MODEL, PYTHON)
+# Extra -var pairs come first, so they override the demo's defaults below.
+set -eu
+out=${1:-results/demo}
+[ $# -gt 0 ] && shift
+np=${NP:-2}
+model=${MODEL:-stock}
+python=${PYTHON:-.venv/bin/python}
+run="$out/run"
+mkdir -p "$run"
+rm -f "$run"/dump.*.txt
+
+echo "demo: $model model, $np MPI ranks; LIGGGHTS log in $run/log.liggghts"
+start=$(date +%s.%N)
+mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.liggghts" \
+  "$@" -var out "$run" -var model "$model" \
+  -var N 300 -var sigma 1.5 -var D 0.1 -var L 0.02 -var mesh meshes/drum_D100_L20_shell.stl \
+  -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
+  -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.txt" 2>&1 &
+liggghts_pid=$!
+# progress: echo the stage and thermo lines while LIGGGHTS runs
+sleep 1
+tail -n +1 -f "$run/screen.txt" --pid "$liggghts_pid" | grep --line-buffered -E '^ +[0-9]+ |^(fill|settle|rotate|WARNING|ERROR)' &
+wait "$liggghts_pid"
+wall=$(awk -v start="$start" -v end="$(date +%s.%N)" 'BEGIN { printf "%.1f", end - start }')
+
+info() { awk -v key="$1" '$1 == key {print $2}' "$run/run_info.txt"; }
+"$python" -m postprocess demo-report --dumps "$run/dump.*.txt" --out "$out" \
+  --model "$(info model)" --rpm "$(info rpm)" --sigma "$(info sigma)" --dt "$(info dt)" --wall-time "$wall"
