@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 
+enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

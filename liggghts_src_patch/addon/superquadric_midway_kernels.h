@@ -1,0 +1,568 @@
+// Stateless contact kernels for superquadric particles after Wang & Ji (2019), Acta Phys. Sin. 68:234501,
+// section 2: midway-point contact detection (eqs. 2-3), overlap along the common normal, mean-curvature
+// radii (eq. 6), Hertz normal force with damping (eqs. 4-5), and exact contacts with a plane and with the
+// inside of a cylinder (drum wall). Header-only C++17, no LIGGGHTS includes; see doc/kernels.md.
+//
+// All shape functions here are the normalised G = H - 1 of superquadric_midway_shape.h, so the midway
+// point is the point where both particles, scaled about their centres by the same factor
+// t = H_i(X0) = H_j(X0), touch. Particles overlap iff t < 1.
+#ifndef SUPERQUADRIC_MIDWAY_KERNELS_H
+#define SUPERQUADRIC_MIDWAY_KERNELS_H
+
+#include "superquadric_midway_shape.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace sqmidway {
+
+struct SolverSettings {
+  double residualTolerance = 1e-12;   // on |grad G_i + mu^2 grad G_j| / |grad G_i| and on |G_i - G_j|
+  double roundingFloorResidual = 1e-9;  // accepted when Newton's step has shrunk to round-off
+  double flatPatchResidual = 1e-7;      // accepted where the Jacobian is singular (parallel flat faces)
+  int maxNewtonIterations = 25;
+  int maxDampedIterations = 80;
+  int maxBisectionSteps = 64;
+  int maxPolishIterations = 8;  // plain Newton after the bisection
+  double curvatureCapFactor = 10.0;   // local radius R <= curvatureCapFactor * volume-equivalent radius
+};
+
+// Counters accumulated over calls; a wrapper keeps one per rank and reports it.
+struct Diagnostics {
+  std::uint64_t coldSolves = 0, warmSolves = 0;
+  std::uint64_t coldIterations = 0, warmIterations = 0;  // Newton iterations of every stage
+  std::uint64_t dampedFallbacks = 0;  // plain Newton failed, line-searched Newton from the cold start
+  std::uint64_t robustFallbacks = 0;  // that failed too, bisection on the weight of the two gauges
+  std::uint64_t wallFallbacks = 0;    // cylinder: the sampled maximum needed refinement
+  std::uint64_t failures = 0;         // FAILED results (no force)
+  double meanColdIterations() const { return coldSolves ? double(coldIterations) / double(coldSolves) : 0.0; }
+  double meanWarmIterations() const { return warmSolves ? double(warmIterations) / double(warmSolves) : 0.0; }
+};
+
+enum class ContactStatus : std::uint8_t { NO_CONTACT, CONTACT, FAILED };
+
+// What a wrapper stores per pair to warm-start the next step. Relative to centre i, so it survives
+// periodic images and translation of the pair.
+struct MidwayPoint {
+  Vec3 offsetFromCentreI;
+  double mu = 1.0;
+};
+
+struct PairContact {
+  ContactStatus status = ContactStatus::FAILED;  // FAILED: nothing below is meaningful, apply no force
+  MidwayPoint midway;            // also set for NO_CONTACT
+  double scaleAtMidway = 0.0;    // t = H_i(X0) = H_j(X0)
+  Vec3 normal;                   // unit, out of i towards j (LIGGGHTS sidata.en is -normal)
+  Vec3 surfacePointI, surfacePointJ, contactPoint;
+  double overlap = 0.0;          // |surfacePointI - surfacePointJ|
+  double curvatureI = 0.0, curvatureJ = 0.0;  // mean curvature of i at surfacePointI, of j at surfacePointJ
+  double radiusI = 0.0, radiusJ = 0.0, effectiveRadius = 0.0;  // capped local radii, R* = RiRj/(Ri+Rj)
+  int iterations = 0;
+};
+
+struct WallContact {
+  ContactStatus status = ContactStatus::FAILED;
+  double overlap = 0.0;
+  Vec3 normal;          // unit, out of the particle into the wall: the force on the particle is -F * normal
+  Vec3 particlePoint;   // the particle's deepest point beyond the wall surface
+  Vec3 contactPoint;    // halfway between particlePoint and the wall surface along normal
+  double curvature = 0.0;  // particle mean curvature at particlePoint
+  double particleRadius = 0.0, effectiveRadius = 0.0;
+};
+
+// ---------------------------------------------------------------- curvature radii
+// 1/K capped at capRadius: flat faces (K -> 0) and round-off would otherwise give unbounded Hertz stiffness.
+inline double cappedRadius(double meanCurvature, double capRadius) {
+  return meanCurvature * capRadius > 1.0 ? 1.0 / meanCurvature : capRadius;
+}
+inline double effectiveRadius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
+
+namespace detail {
+
+// Solves A x = b (n <= 4) by Gaussian elimination with partial pivoting; false if A is singular to
+// round-off relative to its largest entry.
+template <int N>
+bool solveLinear(double A[N][N], double b[N]) {
+  double scale = 0.0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) scale = std::max(scale, std::fabs(A[i][j]));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (int col = 0; col < N; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < N; ++r)
+      if (std::fabs(A[r][col]) > std::fabs(A[pivot][col])) pivot = r;
+    if (!(std::fabs(A[pivot][col]) > 1e-14 * scale)) return false;
+    if (pivot != col) {
+      for (int j = 0; j < N; ++j) std::swap(A[col][j], A[pivot][j]);
+      std::swap(b[col], b[pivot]);
+    }
+    for (int r = col + 1; r < N; ++r) {
+      const double f = A[r][col] / A[col][col];
+      for (int j = col; j < N; ++j) A[r][j] -= f * A[col][j];
+      b[r] -= f * b[col];
+    }
+  }
+  for (int r = N - 1; r >= 0; --r) {
+    for (int j = r + 1; j < N; ++j) b[r] -= A[r][j] * b[j];
+    b[r] /= A[r][r];
+  }
+  return true;
+}
+
+// Root alpha > 0 of G(X + alpha dir) for X inside (G(X) < 0). G is convex along the ray, so the root is
+// unique; safeguarded Newton, bisection whenever Newton leaves the bracket. NaN if it cannot be found.
+inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3& X, const Vec3& dir, double length) {
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  double alpha = 0.0;
+  FunctionEval e = evaluateShapeFunction(shape, pose, X, false);
+  if (!(e.value < 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 100; ++k) {
+    const double slope = dot(e.gradient, dir);
+    double next = slope > 0.0 ? alpha - e.value / slope : std::numeric_limits<double>::quiet_NaN();
+    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * length;
+    const bool settled = std::fabs(next - alpha) <= 4.0 * std::numeric_limits<double>::epsilon() * (length + next);
+    alpha = next;
+    e = evaluateShapeFunction(shape, pose, X + alpha * dir, false);
+    if (!std::isfinite(e.value)) return std::numeric_limits<double>::quiet_NaN();
+    if (settled || e.value == 0.0) return alpha;
+    (e.value < 0.0 ? lo : hi) = alpha;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// One state of Newton on eqs. 2-3. Residuals are made dimensionless with the length scale L:
+// r = (L (grad G_i + mu^2 grad G_j), G_i - G_j); the unknowns are (X / L, mu).
+struct MidwayIterate {
+  Vec3 X;
+  double mu = 1.0;
+  FunctionEval fi, fj;
+  double residual[4] = {0.0, 0.0, 0.0, 0.0};
+  double residualNorm = 0.0;  // max(|grad G_i + mu^2 grad G_j| / |grad G_i|, |G_i - G_j|)
+  double merit = 0.0;         // |r|^2, for the line search
+  bool finite = false;
+};
+
+class MidwaySystem {
+ public:
+  MidwaySystem(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj)
+      : si_(si), pi_(pi), sj_(sj), pj_(pj),
+        length_(0.5 * (si.volumeEquivalentRadius + sj.volumeEquivalentRadius)) {
+    findCentreLinePoint();
+  }
+
+  double length() const { return length_; }
+  const Pose& poseI() const { return pi_; }
+
+  // Cold start: the point on the centre line where G_i = G_j, with its scale t_c = H_i = H_j. The
+  // midway scale is t* <= t_c (t* minimises max(H_i, H_j)). False for coincident centres.
+  bool hasCentreLinePoint() const { return centreLineScale_ > 0.0; }
+  const Vec3& centreLinePoint() const { return centreLine_; }
+  // Largest Newton step: L/2, or t_c L/2 for deep overlaps, where the whole problem shrinks with t_c.
+  double stepLimit() const { return 0.5 * length_ * std::min(1.0, centreLineScale_); }
+  // An iterate with max(H_i, H_j) above this has diverged.
+  double scaleBound() const { return 1.0 + 2.0 * centreLineScale_; }
+
+  FunctionEval shapeI(const Vec3& X, bool hess) const { return evaluateShapeFunction(si_, pi_, X, hess); }
+  FunctionEval shapeJ(const Vec3& X, bool hess) const { return evaluateShapeFunction(sj_, pj_, X, hess); }
+
+  MidwayIterate evaluate(const Vec3& X, double mu) const {
+    MidwayIterate it;
+    it.X = X;
+    it.mu = mu;
+    it.fi = shapeI(X, true);
+    it.fj = shapeJ(X, true);
+    const Vec3 stationarity = it.fi.gradient + (mu * mu) * it.fj.gradient;
+    for (int k = 0; k < 3; ++k) it.residual[k] = length_ * stationarity[k];
+    it.residual[3] = it.fi.value - it.fj.value;
+    const double gradI = norm(it.fi.gradient);
+    it.residualNorm = std::max(norm(stationarity) / gradI, std::fabs(it.residual[3]));
+    it.merit = 0.0;
+    for (double r : it.residual) it.merit += r * r;
+    it.finite = std::isfinite(it.merit) && std::isfinite(it.residualNorm) && gradI > 0.0 &&
+                norm(it.fj.gradient) > 0.0 && std::isfinite(mu);
+    return it;
+  }
+
+  // Newton step of eq. 3 in the scaled unknowns; false if the Jacobian is singular. `regularisation`
+  // (relative to the largest entry) is added to the X-X block: a Levenberg-Marquardt-like shift that
+  // makes the step finite where flat faces leave the Hessians without tangential curvature.
+  bool newtonStep(const MidwayIterate& it, double regularisation, Vec3& dX, double& dmu) const {
+    const double L = length_, mu2 = it.mu * it.mu;
+    double J[4][4], rhs[4];
+    for (int k = 0; k < 3; ++k) {
+      for (int l = 0; l < 3; ++l) J[k][l] = L * L * (it.fi.hessian.m[k][l] + mu2 * it.fj.hessian.m[k][l]);
+      J[k][3] = 2.0 * it.mu * L * it.fj.gradient[k];
+      J[3][k] = L * (it.fi.gradient[k] - it.fj.gradient[k]);
+    }
+    J[3][3] = 0.0;
+    if (regularisation > 0.0) {
+      double scale = 0.0;
+      for (const auto& row : J)
+        for (double v : row) scale = std::max(scale, std::fabs(v));
+      for (int k = 0; k < 3; ++k) J[k][k] += regularisation * scale;
+    }
+    for (int k = 0; k < 4; ++k) rhs[k] = -it.residual[k];
+    if (!solveLinear<4>(J, rhs)) return false;
+    dX = L * Vec3{rhs[0], rhs[1], rhs[2]};
+    dmu = rhs[3];
+    return std::isfinite(dmu) && isFinite(dX);
+  }
+
+  // mu that best balances the two gradients at X (exact when they are antiparallel).
+  double balancingMu(const Vec3& X) const {
+    return std::sqrt(norm(shapeI(X, false).gradient) / norm(shapeJ(X, false).gradient));
+  }
+
+ private:
+  const Shape& si_;
+  const Pose& pi_;
+  const Shape& sj_;
+  const Pose& pj_;
+  double length_;
+  Vec3 centreLine_;
+  double centreLineScale_ = 0.0;
+
+  // H is homogeneous, so along X = c_i + s (c_j - c_i): H_i = s H_i(c_j), H_j = (1 - s) H_j(c_i).
+  // Closed form, and exact for two spheres.
+  void findCentreLinePoint() {
+    const Vec3 d = pj_.centre - pi_.centre;
+    if (!(norm(d) > 1e-12 * length_)) return;
+    const double hi = shapeI(pj_.centre, false).value + 1.0;
+    const double hj = shapeJ(pi_.centre, false).value + 1.0;
+    const double s = hj / (hi + hj);
+    const double scale = s * hi;
+    if (!(std::isfinite(scale) && scale > 0.0)) return;
+    centreLine_ = pi_.centre + s * d;
+    centreLineScale_ = scale;
+  }
+};
+
+// Newton on eqs. 2-3 from `it`, with limited steps and optionally an Armijo line search on |r|^2.
+// Stops (false) on a singular Jacobian away from a flat patch, a non-finite iterate, an iterate beyond
+// sys.scaleBound() (divergence), a failed line search or the iteration cap.
+inline bool runNewton(const MidwaySystem& sys, MidwayIterate& it, int maxIterations, bool lineSearch,
+                      const SolverSettings& settings, int& iterations) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int k = 0; k < maxIterations; ++k) {
+    if (it.residualNorm <= settings.residualTolerance) return true;
+    Vec3 dX;
+    double dmu;
+    if (!sys.newtonStep(it, 0.0, dX, dmu)) {
+      // Singular: parallel flat faces, where the midway point is not locally unique. Once the normals
+      // agree to flatPatchResidual, any point of the patch gives the same normal and overlap.
+      if (it.residualNorm <= settings.flatPatchResidual) return true;
+      if (!sys.newtonStep(it, 1e-6, dX, dmu)) return false;
+    }
+    // Step limit: mu at most halves and X moves at most sys.stepLimit() per step. It stops the first
+    // steps from a poor start overshooting, and keeps mu off 0, where |r|^2 has spurious stationary points.
+    double lambda = 1.0;
+    if (dmu < 0.0) lambda = std::min(lambda, -0.5 * it.mu / dmu);
+    lambda = std::min(lambda, sys.stepLimit() / norm(dX));
+    MidwayIterate next = sys.evaluate(it.X + lambda * dX, std::fabs(it.mu + lambda * dmu));
+    while (lineSearch && !(next.finite && next.merit <= (1.0 - 1e-4 * lambda) * it.merit)) {
+      lambda *= 0.5;
+      if (lambda < 1e-8) return it.residualNorm <= settings.roundingFloorResidual;  // no descent left
+      next = sys.evaluate(it.X + lambda * dX, std::fabs(it.mu + lambda * dmu));
+    }
+    ++iterations;
+    if (!next.finite || std::max(next.fi.value, next.fj.value) + 1.0 > sys.scaleBound()) return false;
+    const bool roundOffStep = lambda * norm(dX) <= 8.0 * eps * (sys.length() + norm(it.X - sys.poseI().centre)) &&
+                              lambda * std::fabs(dmu) <= 8.0 * eps * it.mu;
+    it = next;
+    if (roundOffStep) return it.residualNorm <= settings.roundingFloorResidual;
+  }
+  return it.residualNorm <= settings.residualTolerance;
+}
+
+// argmin over X of w H_i^2 + (1 - w) H_j^2 (strictly convex and smooth): Newton with an Armijo
+// backtracking from X, until the Newton step is at round-off level.
+// At its minimiser w H_i grad H_i + (1 - w) H_j grad H_j = 0, i.e. eq. 2 with mu^2 = (1-w) H_j / (w H_i).
+inline void minimiseWeightedGauges(const MidwaySystem& sys, double w, Vec3& X, int& iterations) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  auto objective = [&](const Vec3& Y, FunctionEval& fi, FunctionEval& fj) {
+    fi = sys.shapeI(Y, true);
+    fj = sys.shapeJ(Y, true);
+    return w * (fi.value + 1.0) * (fi.value + 1.0) + (1.0 - w) * (fj.value + 1.0) * (fj.value + 1.0);
+  };
+  FunctionEval fi, fj;
+  double psi = objective(X, fi, fj);
+  for (int k = 0; k < 60; ++k) {
+    const double Hi = fi.value + 1.0, Hj = fj.value + 1.0;
+    const Vec3 grad = (2.0 * w * Hi) * fi.gradient + (2.0 * (1.0 - w) * Hj) * fj.gradient;
+    double A[3][3], step[3];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c)
+        A[r][c] = 2.0 * w * (fi.gradient[r] * fi.gradient[c] + Hi * fi.hessian.m[r][c]) +
+                  2.0 * (1.0 - w) * (fj.gradient[r] * fj.gradient[c] + Hj * fj.hessian.m[r][c]);
+      step[r] = -grad[r];
+    }
+    double shifted[3][3];
+    std::copy(&A[0][0], &A[0][0] + 9, &shifted[0][0]);
+    if (!solveLinear<3>(A, step)) {  // flat faces: shift the Hessian as in MidwaySystem::newtonStep
+      double scale = 0.0;
+      for (int r = 0; r < 3; ++r) {
+        step[r] = -grad[r];
+        for (int c = 0; c < 3; ++c) scale = std::max(scale, std::fabs(shifted[r][c]));
+      }
+      for (int r = 0; r < 3; ++r) shifted[r][r] += 1e-6 * scale;
+      if (!solveLinear<3>(shifted, step)) return;
+    }
+    Vec3 d{step[0], step[1], step[2]};
+    if (!(dot(grad, d) < 0.0)) return;
+    if (norm(d) > 2.0 * sys.stepLimit()) d = (2.0 * sys.stepLimit() / norm(d)) * d;  // nearly flat: stay local
+    if (!(norm(d) > 8.0 * eps * (sys.length() + norm(X - sys.poseI().centre)))) return;
+    double lambda = 1.0;
+    FunctionEval ti, tj;
+    double trial = objective(X + d, ti, tj);
+    // Armijo, with round-off slack so that the last quadratically convergent steps are taken.
+    while (!(trial <= psi + 1e-4 * lambda * dot(grad, d) + 8.0 * eps * psi)) {
+      lambda *= 0.5;
+      if (lambda < 1e-10) return;
+      trial = objective(X + lambda * d, ti, tj);
+    }
+    ++iterations;
+    X = X + lambda * d;
+    fi = ti;
+    fj = tj;
+    psi = trial;
+  }
+}
+
+// Robust last resort: H_i - H_j at the weighted minimiser falls monotonically from > 0 (w -> 0,
+// X -> c_j) to < 0 (w -> 1, X -> c_i), so bisection on w brackets the midway point; Newton then polishes.
+inline bool bisectWeightedGauges(const MidwaySystem& sys, const SolverSettings& settings, MidwayIterate& result,
+                                 int& iterations) {
+  double wLo = 0.0, wHi = 1.0, w = 0.5;
+  Vec3 X = sys.centreLinePoint();
+  for (int k = 0; k < settings.maxBisectionSteps && wHi - wLo > 1e-15; ++k) {
+    w = 0.5 * (wLo + wHi);
+    minimiseWeightedGauges(sys, w, X, iterations);
+    const double diff = sys.shapeI(X, false).value - sys.shapeJ(X, false).value;
+    if (!std::isfinite(diff)) return false;
+    if (std::fabs(diff) <= settings.residualTolerance) break;
+    (diff > 0.0 ? wLo : wHi) = w;
+  }
+  const double Hi = sys.shapeI(X, false).value + 1.0, Hj = sys.shapeJ(X, false).value + 1.0;
+  MidwayIterate it = sys.evaluate(X, std::sqrt((1.0 - w) * Hj / (w * Hi)));
+  if (!it.finite) return false;
+  MidwayIterate polished = it;
+  if (runNewton(sys, polished, settings.maxPolishIterations, false, settings, iterations)) {
+    result = polished;
+    return true;
+  }
+  result = it;
+  return it.residualNorm <= settings.roundingFloorResidual;
+}
+
+inline bool isUsable(const MidwayPoint& p) {
+  return isFinite(p.offsetFromCentreI) && std::isfinite(p.mu) && p.mu > 0.0;
+}
+
+// Surface points, overlap and curvature radii from a converged midway point.
+inline PairContact pairContactAt(const MidwaySystem& sys, const MidwayIterate& it, const Shape& si, const Pose& pi,
+                                 const Shape& sj, const Pose& pj, const SolverSettings& settings) {
+  PairContact r;
+  r.midway.offsetFromCentreI = it.X - pi.centre;
+  r.midway.mu = it.mu;
+  r.scaleAtMidway = 1.0 + 0.5 * (it.fi.value + it.fj.value);
+  if (!(it.fi.value < 0.0 && it.fj.value < 0.0)) {
+    r.status = ContactStatus::NO_CONTACT;
+    return r;
+  }
+  const Vec3 n = (1.0 / norm(it.fi.gradient)) * it.fi.gradient;
+  const double alpha = distanceToSurface(si, pi, it.X, n, sys.length());
+  const double beta = distanceToSurface(sj, pj, it.X, -n, sys.length());
+  if (!std::isfinite(alpha) || !std::isfinite(beta)) return r;  // FAILED
+  r.normal = n;
+  r.surfacePointI = it.X + alpha * n;
+  r.surfacePointJ = it.X - beta * n;
+  r.contactPoint = 0.5 * (r.surfacePointI + r.surfacePointJ);
+  r.overlap = alpha + beta;
+  r.curvatureI = meanCurvatureBody(si, toBody(pi, r.surfacePointI));
+  r.curvatureJ = meanCurvatureBody(sj, toBody(pj, r.surfacePointJ));
+  r.radiusI = cappedRadius(r.curvatureI, settings.curvatureCapFactor * si.volumeEquivalentRadius);
+  r.radiusJ = cappedRadius(r.curvatureJ, settings.curvatureCapFactor * sj.volumeEquivalentRadius);
+  r.effectiveRadius = effectiveRadius(r.radiusI, r.radiusJ);
+  r.status = std::isfinite(r.effectiveRadius) ? ContactStatus::CONTACT : ContactStatus::FAILED;
+  return r;
+}
+
+}  // namespace detail
+
+// ---------------------------------------------------------------- pair contact
+// Midway point (eqs. 2-3) by Newton from the warm start (if given and usable) or the centre-line point;
+// on failure line-searched Newton from the centre-line point, then bisection on the gauge weight.
+// In contact iff G_i(X0) < 0 and G_j(X0) < 0. FAILED (counted) if all of it fails or centres coincide.
+inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj,
+                                    const MidwayPoint* warmStart, const SolverSettings& settings, Diagnostics& diag) {
+  const detail::MidwaySystem sys(si, pi, sj, pj);
+  const bool warm = warmStart != nullptr && detail::isUsable(*warmStart);
+  ++(warm ? diag.warmSolves : diag.coldSolves);
+  int iterations = 0;
+  auto finish = [&](PairContact r) {
+    (warm ? diag.warmIterations : diag.coldIterations) += static_cast<std::uint64_t>(iterations);
+    r.iterations = iterations;
+    if (r.status == ContactStatus::FAILED) ++diag.failures;
+    return r;
+  };
+
+  if (!sys.hasCentreLinePoint()) return finish(PairContact{});
+  auto coldIterate = [&] { return sys.evaluate(sys.centreLinePoint(), sys.balancingMu(sys.centreLinePoint())); };
+
+  detail::MidwayIterate it = warm ? sys.evaluate(pi.centre + warmStart->offsetFromCentreI, warmStart->mu) : coldIterate();
+  bool converged = it.finite && detail::runNewton(sys, it, settings.maxNewtonIterations, false, settings, iterations);
+  if (!converged) {
+    ++diag.dampedFallbacks;
+    it = coldIterate();
+    converged = it.finite && detail::runNewton(sys, it, settings.maxDampedIterations, true, settings, iterations);
+  }
+  if (!converged) {
+    ++diag.robustFallbacks;
+    converged = detail::bisectWeightedGauges(sys, settings, it, iterations);
+  }
+  if (!converged) return finish(PairContact{});
+  return finish(detail::pairContactAt(sys, it, si, pi, sj, pj, settings));
+}
+
+// ---------------------------------------------------------------- walls
+namespace detail {
+
+inline WallContact wallContactAt(const Shape& shape, const Pose& pose, const Vec3& deepest, const Vec3& outward,
+                                 double overlap, double wallMeanCurvature, const SolverSettings& settings) {
+  WallContact r;
+  r.overlap = overlap;
+  r.normal = outward;
+  r.particlePoint = deepest;
+  r.contactPoint = deepest - (0.5 * overlap) * outward;
+  r.status = overlap > 0.0 ? ContactStatus::CONTACT : ContactStatus::NO_CONTACT;
+  const double capRadius = settings.curvatureCapFactor * shape.volumeEquivalentRadius;
+  r.curvature = meanCurvatureBody(shape, toBody(pose, deepest));
+  r.particleRadius = cappedRadius(r.curvature, capRadius);
+  // Mean-curvature Hertz: 1/R* = K_particle + K_wall, K_wall < 0 for a concave wall.
+  r.effectiveRadius = cappedRadius(1.0 / r.particleRadius + wallMeanCurvature, capRadius);
+  if (!(std::isfinite(overlap) && isFinite(deepest) && std::isfinite(r.effectiveRadius))) r.status = ContactStatus::FAILED;
+  return r;
+}
+
+// Root of f on [lo, hi] with f(lo), f(hi) of opposite signs (Illinois variant of regula falsi).
+template <class Fn>
+double bracketedRoot(Fn f, double lo, double hi, double flo, double fhi, double tolerance) {
+  int side = 0;
+  double x = lo;
+  for (int k = 0; k < 200 && hi - lo > tolerance; ++k) {
+    x = (lo * fhi - hi * flo) / (fhi - flo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx > 0.0) == (fhi > 0.0)) {
+      hi = x; fhi = fx;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    } else {
+      lo = x; flo = fx;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    }
+  }
+  return x;
+}
+
+}  // namespace detail
+
+// Half-space wall {(X - planePoint) . planeNormal < 0}; planeNormal (unit) points into the particles'
+// side. The deepest point is the support point in -planeNormal: closed form, no iteration.
+inline WallContact contactWithPlane(const Shape& shape, const Pose& pose, const Vec3& planePoint, const Vec3& planeNormal,
+                                    const SolverSettings& settings) {
+  const Vec3 deepest = toWorld(pose, supportPointBody(shape, transposeTimes(pose.rotation, -planeNormal)));
+  return detail::wallContactAt(shape, pose, deepest, -planeNormal, -dot(deepest - planePoint, planeNormal), 0.0, settings);
+}
+
+// Inside of a cylinder (drum) of radius R about the line axisPoint + s axisDirection (unit). The
+// particle point farthest from the axis maximises, over radial unit vectors u(theta),
+//     f(theta) = u . (c - axisPoint) + support_u = u . (X*(theta) - axisPoint),
+// X*(theta) the support point in u; overlap = max f - R, normal = u. By the envelope theorem
+// f'(theta) = u'(theta) . (X*(theta) - axisPoint), whose root is found in a bracket around the best
+// of 16 samples. The wall's mean curvature is -1/(2R) (principal curvatures 1/R and 0, concave).
+inline WallContact contactInsideCylinder(const Shape& shape, const Pose& pose, const Vec3& axisPoint,
+                                         const Vec3& axisDirection, double radius, const SolverSettings& settings,
+                                         Diagnostics& diag) {
+  const Vec3& e = axisDirection;
+  const Vec3 helper = std::fabs(e.x) < 0.9 ? Vec3{1.0, 0.0, 0.0} : Vec3{0.0, 1.0, 0.0};
+  const Vec3 e1 = (1.0 / norm(cross(e, helper))) * cross(e, helper);
+  const Vec3 e2 = cross(e, e1);
+  auto radial = [&](double th) { return std::cos(th) * e1 + std::sin(th) * e2; };
+  auto tangential = [&](double th) { return -std::sin(th) * e1 + std::cos(th) * e2; };
+  auto supportAt = [&](double th) {
+    return toWorld(pose, supportPointBody(shape, transposeTimes(pose.rotation, radial(th))));
+  };
+  auto reach = [&](double th) { return dot(radial(th), supportAt(th) - axisPoint); };
+  auto reachSlope = [&](double th) { return dot(tangential(th), supportAt(th) - axisPoint); };
+
+  const Vec3 offset = pose.centre - axisPoint;
+  double best = std::atan2(dot(offset, e2), dot(offset, e1));
+  double window = 3.14159265358979323846;  // half-width of the sampled interval
+  const int samples = 16;
+  for (int refinement = 0; refinement < 4; ++refinement) {
+    const double spacing = 2.0 * window / samples;
+    double bestReach = -std::numeric_limits<double>::infinity(), centre = best;
+    for (int k = 0; k < samples; ++k) {
+      const double th = centre - window + k * spacing;
+      const double f = reach(th);
+      if (f > bestReach) { bestReach = f; best = th; }
+    }
+    const double lo = best - spacing, hi = best + spacing;
+    const double slopeLo = reachSlope(lo), slopeHi = reachSlope(hi);
+    if (slopeLo >= 0.0 && slopeHi <= 0.0) {
+      best = detail::bracketedRoot(reachSlope, lo, hi, slopeLo, slopeHi, 1e-15);
+      break;
+    }
+    ++diag.wallFallbacks;  // two maxima in one sample interval: sample that interval finer
+    window = spacing;
+  }
+  const Vec3 u = radial(best);
+  const Vec3 deepest = supportAt(best);
+  return detail::wallContactAt(shape, pose, deepest, u, dot(u, deepest - axisPoint) - radius, -0.5 / radius, settings);
+}
+
+// ---------------------------------------------------------------- Hertz normal force (eqs. 4-5)
+inline double effectiveYoungsModulus(double Ei, double nui, double Ej, double nuj) {
+  return 1.0 / ((1.0 - nui * nui) / Ei + (1.0 - nuj * nuj) / Ej);
+}
+inline double effectiveMass(double mi, double mj) { return mi * mj / (mi + mj); }
+
+// Elastic repulsion F_cn = 4/3 E* sqrt(R*) delta^1.5 (a magnitude along the normal).
+inline double hertzElasticForce(double Estar, double Rstar, double overlap) {
+  return overlap > 0.0 ? (4.0 / 3.0) * Estar * std::sqrt(Rstar) * overlap * std::sqrt(overlap) : 0.0;
+}
+
+// F_dn = -C_n sqrt(8 m* E* sqrt(R* delta)) v_n: C_n times the critical damping 2 sqrt(m* k) of the Hertz
+// tangent stiffness k = 2 E* sqrt(R* delta). v_n = (v_j - v_i) . normal, negative while approaching, so
+// the damping adds to the repulsion then. Repulsive total: F_cn + F_dn.
+inline double hertzDampingForce(double Cn, double mstar, double Estar, double Rstar, double overlap, double normalVelocity) {
+  return overlap > 0.0 ? -Cn * std::sqrt(8.0 * mstar * Estar * std::sqrt(Rstar * overlap)) * normalVelocity : 0.0;
+}
+
+// Empty string if the material parameters are valid, otherwise a message naming the bad value.
+inline std::string validateHertzParameters(double youngsModulus, double poissonRatio, double dampingCn) {
+  std::ostringstream msg;
+  if (!(youngsModulus > 0.0))
+    msg << "Young's modulus E must be > 0 (got " << youngsModulus << ")";
+  else if (!(poissonRatio > -1.0 && poissonRatio <= 0.5))
+    msg << "Poisson ratio nu must be in (-1, 0.5] (got " << poissonRatio << ")";
+  else if (!(dampingCn >= 0.0 && dampingCn <= 1.0))
+    msg << "normal damping coefficient C_n must be in [0, 1] (got " << dampingCn << ")";
+  return msg.str();
+}
+
+inline std::string validateCurvatureCapFactor(double factor) {
+  std::ostringstream msg;
+  if (!(factor > 0.0 && std::isfinite(factor))) msg << "curvature cap factor must be finite and > 0 (got " << factor << ")";
+  return msg.str();
+}
+
+}  // namespace sqmidway
+
+#endif  // SUPERQUADRIC_MIDWAY_KERNELS_H

@@ -1,0 +1,300 @@
+// Superquadric geometry for the midway-point contact kernels (header-only, no LIGGGHTS includes).
+//
+// Shape function. LIGGGHTS (superquadric.cpp) and Wang & Ji (2019) eq. 1 define, in the body frame,
+//     F(x) = (|x/a|^n2 + |y/b|^n2)^(n1/n2) + |z/c|^n1 - 1,
+// with n1 = atom->blockiness[0] (z and outer exponent) and n2 = atom->blockiness[1] (x-y exponent).
+// The kernels never use F directly. They use the normalised shape function
+//     G(x) = H(x) - 1,   H(x) = (F(x) + 1)^(1/n1),
+// where H is the gauge (Minkowski functional) of the particle: H is homogeneous of degree 1, so
+// H(lambda x) = lambda H(x), |grad H| ~ 1/size everywhere and G grows linearly away from the surface
+// instead of like |x|^n. That keeps Newton well conditioned for blockiness up to 10, and it has a
+// geometric meaning: G(X) + 1 is the factor by which the particle must be scaled about its centre
+// to pass through X. Written with s = (x/a, y/b, z/c), H is a nested p-norm:
+//     H = || ( ||(s1, s2)||_n2 , s3 ) ||_n1,
+// which is how the GENERAL path evaluates it (and its derivatives) without overflow for large n or
+// 0/0 on the symmetry axes. G and F have the same zero level set and the same curvature there.
+#ifndef SUPERQUADRIC_MIDWAY_SHAPE_H
+#define SUPERQUADRIC_MIDWAY_SHAPE_H
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+
+namespace sqmidway {
+
+// ---------------------------------------------------------------- small vector algebra
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+  double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
+  double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
+};
+inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline bool isFinite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+
+struct Mat3 {
+  double m[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+};
+inline Vec3 operator*(const Mat3& A, const Vec3& v) {
+  Vec3 r;
+  for (int k = 0; k < 3; ++k) r[k] = A.m[k][0] * v.x + A.m[k][1] * v.y + A.m[k][2] * v.z;
+  return r;
+}
+inline Vec3 transposeTimes(const Mat3& A, const Vec3& v) {
+  Vec3 r;
+  for (int k = 0; k < 3; ++k) r[k] = A.m[0][k] * v.x + A.m[1][k] * v.y + A.m[2][k] * v.z;
+  return r;
+}
+inline double trace(const Mat3& A) { return A.m[0][0] + A.m[1][1] + A.m[2][2]; }
+inline Mat3 operator*(const Mat3& A, const Mat3& B) {
+  Mat3 C;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) C.m[i][j] += A.m[i][k] * B.m[k][j];
+  return C;
+}
+inline Mat3 transpose(const Mat3& A) {
+  Mat3 T;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) T.m[i][j] = A.m[j][i];
+  return T;
+}
+// R S R^T: a body-frame tensor seen in the world frame.
+inline Mat3 rotateTensor(const Mat3& R, const Mat3& S) { return R * S * transpose(R); }
+
+// ---------------------------------------------------------------- shape
+// Evaluation path, chosen once per particle by makeShape. A more general path is always valid for a
+// shape (tests force it to check that the paths agree); a less general one is not.
+enum class ShapePath : std::uint8_t { SPHERE, ELLIPSOID, GENERAL };
+
+struct Shape {
+  double a = 1.0, b = 1.0, c = 1.0;  // semi-axes along body x, y, z
+  double n1 = 2.0, n2 = 2.0;          // LIGGGHTS blockiness[0], blockiness[1]
+  ShapePath path = ShapePath::SPHERE;
+  double volumeEquivalentRadius = 1.0;
+};
+
+// Volume of F <= 0: cross-sections are superellipses of exponent n2, scaled by (1-|z/c|^n1)^(1/n1).
+inline double superquadricVolume(double a, double b, double c, double n1, double n2) {
+  const double superellipseArea = 4.0 * std::pow(std::tgamma(1.0 + 1.0 / n2), 2) / std::tgamma(1.0 + 2.0 / n2);
+  const double heightIntegral = std::tgamma(1.0 + 1.0 / n1) * std::tgamma(1.0 + 2.0 / n1) / std::tgamma(1.0 + 3.0 / n1);
+  return 2.0 * a * b * c * superellipseArea * heightIntegral;
+}
+
+// Returns an empty string if the shape is usable, otherwise a message naming the bad value.
+inline std::string validateShape(double a, double b, double c, double n1, double n2) {
+  std::ostringstream msg;
+  if (!(a > 0.0) || !(b > 0.0) || !(c > 0.0))
+    msg << "superquadric semi-axes must be > 0 (got a=" << a << ", b=" << b << ", c=" << c << ")";
+  else if (!(n1 >= 2.0 && n1 <= 10.0))
+    msg << "blockiness n1 (blockiness[0]) must be in [2, 10] (got " << n1 << ")";
+  else if (!(n2 >= 2.0 && n2 <= 10.0))
+    msg << "blockiness n2 (blockiness[1]) must be in [2, 10] (got " << n2 << ")";
+  return msg.str();
+}
+
+inline Shape makeShape(double a, double b, double c, double n1, double n2) {
+  Shape s;
+  s.a = a; s.b = b; s.c = c; s.n1 = n1; s.n2 = n2;
+  const double tol = 1e-12;  // exact comparisons up to round-off: 1.999 stays GENERAL
+  const bool quadric = std::fabs(n1 - 2.0) <= tol && std::fabs(n2 - 2.0) <= tol;
+  const bool equalAxes = std::fabs(a - b) <= tol * a && std::fabs(a - c) <= tol * a;
+  s.path = quadric ? (equalAxes ? ShapePath::SPHERE : ShapePath::ELLIPSOID) : ShapePath::GENERAL;
+  if (quadric) { s.n1 = 2.0; s.n2 = 2.0; }
+  s.volumeEquivalentRadius = std::cbrt(3.0 * superquadricVolume(a, b, c, s.n1, s.n2) / (4.0 * 3.14159265358979323846));
+  return s;
+}
+
+// ---------------------------------------------------------------- pose
+struct Pose {
+  Vec3 centre;
+  Mat3 rotation;  // body -> world: X = centre + rotation * x
+};
+
+// Quaternion (w, x, y, z) as LIGGGHTS stores it (atom->quaternion); the matrix is
+// MathExtraLiggghtsNonspherical::quat_to_mat, applied to a normalised quaternion.
+inline Pose makePose(const Vec3& centre, double qw, double qx, double qy, double qz) {
+  const double q = std::sqrt(qw * qw + qx * qx + qy * qy + qz * qz);
+  const double w = qw / q, i = qx / q, j = qy / q, k = qz / q;
+  Pose p;
+  p.centre = centre;
+  double (&R)[3][3] = p.rotation.m;
+  R[0][0] = w * w + i * i - j * j - k * k; R[0][1] = 2 * (i * j - k * w);         R[0][2] = 2 * (j * w + i * k);
+  R[1][0] = 2 * (i * j + k * w);         R[1][1] = w * w - i * i + j * j - k * k; R[1][2] = 2 * (j * k - i * w);
+  R[2][0] = 2 * (i * k - j * w);         R[2][1] = 2 * (j * k + i * w);         R[2][2] = w * w - i * i - j * j + k * k;
+  return p;
+}
+inline Vec3 toBody(const Pose& p, const Vec3& X) { return transposeTimes(p.rotation, X - p.centre); }
+inline Vec3 toWorld(const Pose& p, const Vec3& x) { return p.centre + p.rotation * x; }
+
+// ---------------------------------------------------------------- gauge evaluation
+// Value, gradient and Hessian of either the gauge H (body frame, from evaluateGaugeBody) or the
+// normalised shape function G = H - 1 (world frame, from evaluateShapeFunction).
+struct FunctionEval {
+  double value = 0.0;
+  Vec3 gradient;
+  Mat3 hessian;
+};
+
+namespace detail {
+
+// ||(u, v)||_p with its gradient and, optionally, N times its Hessian (bounded for p >= 2 even at
+// u = 0 or v = 0, where the Hessian itself has |u|^(p-2)/N terms) and du/u = |u/N|^(p-2)/N, which
+// a nested norm needs where its inner argument is zero. At u = v = 0 the direction is undefined;
+// (1, 0) is used, which makes the nested ellipsoid Hessian exact on its axis.
+struct PNorm2 {
+  double value = 0.0, du = 0.0, dv = 0.0;
+  double scaledHuu = 0.0, scaledHuv = 0.0, scaledHvv = 0.0;
+  double duOverU = 0.0;
+};
+inline PNorm2 pNorm2(double u, double v, double p, bool withHessian) {
+  PNorm2 r;
+  const double au = std::fabs(u), av = std::fabs(v);
+  const double m = std::max(au, av);
+  double ru = 1.0, rv = 0.0;  // |u|/N, |v|/N
+  if (m > 0.0) {
+    r.value = m * std::pow(std::pow(au / m, p) + std::pow(av / m, p), 1.0 / p);
+    ru = au / r.value;
+    rv = av / r.value;
+  }
+  const double su = u < 0.0 ? -1.0 : 1.0, sv = v < 0.0 ? -1.0 : 1.0;
+  if (!withHessian) {  // also serves dual exponents p < 2, where |u/N|^(p-2) is unbounded
+    r.du = su * std::pow(ru, p - 1.0);
+    r.dv = sv * std::pow(rv, p - 1.0);
+  } else {
+    const double ruPow = std::pow(ru, p - 2.0), rvPow = std::pow(rv, p - 2.0);
+    r.du = su * ruPow * ru;
+    r.dv = sv * rvPow * rv;
+    r.scaledHuu = (p - 1.0) * ruPow * rvPow * rv * rv;
+    r.scaledHvv = (p - 1.0) * rvPow * ruPow * ru * ru;
+    r.scaledHuv = -(p - 1.0) * su * sv * ruPow * ru * rvPow * rv;
+    if (r.value > 0.0) r.duOverU = ruPow / r.value;
+  }
+  return r;
+}
+
+// Gauge in s = (x/a, y/b, z/c) space, then chain rule to x. `gauge` fills value, d/ds, d2/ds2.
+struct ScaledGauge {
+  double value = 0.0;
+  double g[3] = {0.0, 0.0, 0.0};
+  double h[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+};
+
+// SPHERE and ELLIPSOID: H = |s|, closed forms.
+inline ScaledGauge euclideanGauge(const double s[3], bool withHessian) {
+  ScaledGauge out;
+  out.value = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  if (out.value == 0.0) return out;  // centre: gradient undefined, left zero (callers treat as degenerate)
+  const double inv = 1.0 / out.value;
+  for (int k = 0; k < 3; ++k) out.g[k] = s[k] * inv;
+  if (withHessian)
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) out.h[k][l] = ((k == l ? 1.0 : 0.0) - out.g[k] * out.g[l]) * inv;
+  return out;
+}
+
+// GENERAL: H = ||(rho, s3)||_n1, rho = ||(s1, s2)||_n2, evaluated at s / max|s_k| (H is homogeneous
+// of degree 1, its gradient of degree 0, its Hessian of degree -1), so no power over- or underflows.
+inline ScaledGauge nestedGauge(const double s[3], double n1, double n2, bool withHessian) {
+  ScaledGauge out;
+  const double m = std::max({std::fabs(s[0]), std::fabs(s[1]), std::fabs(s[2])});
+  if (m == 0.0) return out;
+  const double t[3] = {s[0] / m, s[1] / m, s[2] / m};
+  const PNorm2 rho = pNorm2(t[0], t[1], n2, withHessian);
+  const PNorm2 outer = pNorm2(rho.value, t[2], n1, withHessian);
+  out.value = m * outer.value;
+  const double dRho[2] = {rho.du, rho.dv};
+  out.g[0] = outer.du * dRho[0];
+  out.g[1] = outer.du * dRho[1];
+  out.g[2] = outer.dv;
+  if (withHessian) {
+    const double invM = 1.0 / m, invH = 1.0 / outer.value;
+    const double rhoScaledH[2][2] = {{rho.scaledHuu, rho.scaledHuv}, {rho.scaledHuv, rho.scaledHvv}};
+    for (int k = 0; k < 2; ++k) {
+      for (int l = 0; l < 2; ++l)  // d2H/drho2 grad(rho) grad(rho)^T + (dH/drho / rho) (rho Hess rho)
+        out.h[k][l] = (outer.scaledHuu * invH * dRho[k] * dRho[l] + outer.duOverU * rhoScaledH[k][l]) * invM;
+      out.h[k][2] = out.h[2][k] = outer.scaledHuv * invH * dRho[k] * invM;
+    }
+    out.h[2][2] = outer.scaledHvv * invH * invM;
+  }
+  return out;
+}
+
+inline ScaledGauge scaledGauge(const Shape& shape, const double s[3], bool withHessian) {
+  return shape.path == ShapePath::GENERAL ? nestedGauge(s, shape.n1, shape.n2, withHessian)
+                                          : euclideanGauge(s, withHessian);
+}
+
+}  // namespace detail
+
+// Gauge H in the body frame.
+inline FunctionEval evaluateGaugeBody(const Shape& shape, const Vec3& x, bool withHessian) {
+  const double axes[3] = {shape.a, shape.b, shape.c};
+  const double s[3] = {x.x / axes[0], x.y / axes[1], x.z / axes[2]};
+  const detail::ScaledGauge sg = detail::scaledGauge(shape, s, withHessian);
+  FunctionEval e;
+  e.value = sg.value;
+  for (int k = 0; k < 3; ++k) {
+    e.gradient[k] = sg.g[k] / axes[k];
+    if (withHessian)
+      for (int l = 0; l < 3; ++l) e.hessian.m[k][l] = sg.h[k][l] / (axes[k] * axes[l]);
+  }
+  return e;
+}
+
+// Normalised shape function G = H - 1 at a world point, with world-frame gradient and Hessian.
+// A sphere's gauge does not depend on the orientation, so the SPHERE path skips both rotations.
+inline FunctionEval evaluateShapeFunction(const Shape& shape, const Pose& pose, const Vec3& X, bool withHessian) {
+  const bool sphere = shape.path == ShapePath::SPHERE;
+  FunctionEval e = evaluateGaugeBody(shape, sphere ? X - pose.centre : toBody(pose, X), withHessian);
+  e.value -= 1.0;
+  if (!sphere) {
+    e.gradient = pose.rotation * e.gradient;
+    if (withHessian) e.hessian = rotateTensor(pose.rotation, e.hessian);
+  }
+  return e;
+}
+
+// Point of the surface whose outward normal is `direction` (body frame, any length): the gradient
+// of the dual norm, ||(||(a u, b v)||_q2, c w)||_q1 with 1/q + 1/n = 1, for the nested gauge.
+inline Vec3 supportPointBody(const Shape& shape, const Vec3& direction) {
+  const double axes[3] = {shape.a, shape.b, shape.c};
+  double v[3] = {axes[0] * direction.x, axes[1] * direction.y, axes[2] * direction.z};
+  double s[3];
+  if (shape.path == ShapePath::GENERAL) {
+    const double m = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+    for (double& vk : v) vk /= m;
+    const detail::PNorm2 inner = detail::pNorm2(v[0], v[1], shape.n2 / (shape.n2 - 1.0), false);
+    const detail::PNorm2 outer = detail::pNorm2(inner.value, v[2], shape.n1 / (shape.n1 - 1.0), false);
+    s[0] = outer.du * inner.du;
+    s[1] = outer.du * inner.dv;
+    s[2] = outer.dv;
+  } else {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k) s[k] = v[k] / len;
+  }
+  return {axes[0] * s[0], axes[1] * s[1], axes[2] * s[2]};
+}
+
+// Mean curvature (Wang & Ji eq. 6, sign chosen positive for a convex surface) of the level set of
+// the gauge through x (body frame). Any function with the same level set gives the same value.
+inline double meanCurvatureBody(const Shape& shape, const Vec3& x) {
+  const FunctionEval e = evaluateGaugeBody(shape, x, true);
+  const Vec3& g = e.gradient;
+  const double g2 = dot(g, g);
+  const double gHg = dot(g, e.hessian * g);
+  return (g2 * trace(e.hessian) - gHg) / (2.0 * g2 * std::sqrt(g2));
+}
+
+}  // namespace sqmidway
+
+#endif  // SUPERQUADRIC_MIDWAY_SHAPE_H
