@@ -6,7 +6,8 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-LIGGGHTS = REPO / "build" / "liggghts"
+# LIGGGHTS_BIN lets a second build (e.g. make liggghts BUILD=build-addon) run the same tests
+LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts")).resolve()
 DECKS = REPO / "tests" / "decks"
 
 

@@ -1,0 +1,23 @@
+"""Postprocessing of LIGGGHTS rotating-drum dumps (Wang & Ji 2019 analyses).
+
+Readers turn dump files into :class:`Frame` objects; analyses take frames,
+``run()``, and leave their output in ``results``::
+
+    from postprocess import read_frames, LaceyIndex
+    frames = read_frames(["post/dump*.superq.vtk"])
+    table = LaceyIndex(frames, cell=0.01).run().results
+"""
+
+from .energy import KineticEnergy, mean_over_window
+from .lacey import LaceyIndex, SpeciesSelection, lacey_index, lacey_versus_cell_size
+from .mixing_rate import MixingRate, MixingRateFit
+from .packing import PackingFraction
+from .readers import Frame, read_frames, read_text_dump, read_vtk_dump
+from .velocity import VelocityField
+
+__all__ = [
+    "Frame", "read_frames", "read_text_dump", "read_vtk_dump",
+    "LaceyIndex", "SpeciesSelection", "lacey_index", "lacey_versus_cell_size",
+    "MixingRate", "MixingRateFit", "KineticEnergy", "mean_over_window",
+    "VelocityField", "PackingFraction",
+]

@@ -1,0 +1,309 @@
+"""Command line: ``python -m postprocess <command> --help``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import pandas as pd
+
+from .energy import KineticEnergy, mean_over_window
+from .geometry import default_cell_size
+from .lacey import GRIDS, LaceyIndex, SpeciesSelection, lacey_versus_cell_size
+from .mixing_rate import MixingRateFit
+from .packing import PackingFraction
+from .plots import plot_energy, plot_parameter_study, plot_velocity_field
+from .readers import read_frames
+from .report import RunDescription, write_demo_report
+from .velocity import LAYERS, VelocityField
+
+
+def positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def species_label(text: str):
+    """Species values compare equal to the dump's numbers (types 2 3) or strings."""
+    for convert in (int, float):
+        try:
+            return convert(text)
+        except ValueError:
+            pass
+    return text
+
+
+def _note(message: str) -> None:
+    print(message, file=sys.stderr)
+
+
+# -------------------------------------------------------------- option groups
+
+def _species_options() -> argparse.ArgumentParser:
+    parent = argparse.ArgumentParser(add_help=False)
+    group = parent.add_argument_group("species")
+    group.add_argument("--species-column", default="type",
+                       help="per-atom column telling the species apart (default: type)")
+    group.add_argument("--species", nargs=2, type=species_label, metavar=("A", "B"),
+                       help="the two species values, first species first (default: the two values present)")
+    group.add_argument("--colour-map", metavar="CSV",
+                       help="CSV with columns id,species giving each atom's species (overrides the column)")
+    return parent
+
+
+def _lacey_options() -> argparse.ArgumentParser:
+    parent = argparse.ArgumentParser(add_help=False)
+    group = parent.add_argument_group("Lacey grid")
+    group.add_argument("--cell", type=positive_float, metavar="SIZE",
+                       help="cell edge in m (default: 3 volume-equivalent particle diameters)")
+    group.add_argument("--axis", choices="xyz", default="z", help="drum axis (default: z)")
+    group.add_argument("--grid", choices=GRIDS, default="cross-section",
+                       help="cross-section: square cells in the plane perpendicular to the axis "
+                            "(default); 3d: cubic cells")
+    group.add_argument("--min-per-cell", type=positive_int, default=1, metavar="N",
+                       help="cells with fewer particles are not counted (default: 1)")
+    return parent
+
+
+def _species_selection(args) -> SpeciesSelection:
+    colour_map = None
+    if args.colour_map:
+        table = pd.read_csv(args.colour_map)
+        if not {"id", "species"} <= set(table.columns):
+            raise ValueError(f"{args.colour_map}: colour map needs columns id,species")
+        colour_map = dict(zip(table["id"], table["species"]))
+    labels = tuple(args.species) if args.species else None
+    return SpeciesSelection(args.species_column, labels, colour_map)
+
+
+def _cell_size(args, frames) -> float:
+    if args.cell is not None:
+        return args.cell
+    cell = default_cell_size(frames[0])
+    _note(f"cell size {cell:.6g} m (3 volume-equivalent diameters; set with --cell)")
+    return cell
+
+
+def _lacey_keywords(args) -> dict:
+    return {"axis": args.axis, "grid": args.grid, "min_per_cell": args.min_per_cell,
+            "species": _species_selection(args)}
+
+
+# ------------------------------------------------------------------ commands
+
+def run_lacey(args) -> None:
+    frames = read_frames(args.dumps)
+    table = LaceyIndex(frames, _cell_size(args, frames), **_lacey_keywords(args)).run().results
+    for step, lacey in zip(table["step"], table["lacey"]):
+        print(f"{step:d} {lacey:.6f}")
+    if args.csv:
+        columns = ["step", "lacey"]
+        if args.dt is not None:
+            table["time"] = table["step"] * args.dt
+            columns.insert(1, "time")
+        table[columns].to_csv(args.csv, index=False)
+
+
+def run_sensitivity(args) -> None:
+    frames = read_frames(args.dumps)
+    table = lacey_versus_cell_size(frames, args.cells, **_lacey_keywords(args))
+    print(table[["step", "cell", "lacey", "cells", "mean_per_cell"]].to_string(index=False))
+
+
+def run_mixing_rate(args) -> None:
+    table = pd.read_csv(args.csv)
+    if "lacey" not in table.columns:
+        raise ValueError(f"{args.csv}: no 'lacey' column")
+    if "time" in table.columns:
+        time = table["time"]
+    elif args.dt is not None and "step" in table.columns:
+        time = table["step"] * args.dt
+    else:
+        raise ValueError(f"{args.csv}: no 'time' column; give --dt to convert 'step' to time")
+    fit = MixingRateFit(time, table["lacey"], t0=args.t0, fix_i0=args.fix_i0, fix_if=args.fix_if).run().results
+    print(f"mixing_rate_per_s {fit.rate:.6g}")
+    print(f"ci95_per_s {fit.ci95[0]:.6g} {fit.ci95[1]:.6g}")
+    print(f"i0 {fit.i0:.6g} {'fixed' if args.fix_i0 is not None else 'fitted'}")
+    print(f"i_final {fit.i_final:.6g} {'fixed' if args.fix_if is not None else 'fitted'}")
+    print(f"dof {fit.dof}")
+    print(f"residual_std {fit.residual_std:.3g}")
+
+
+def run_energy(args) -> None:
+    if args.window and args.dt is None:
+        raise ValueError("--window needs --dt")
+    energies = KineticEnergy(read_frames(args.dumps), dt=args.dt, t0=args.t0).run().results
+    print(energies.to_string(index=False))
+    if args.window:
+        means = mean_over_window(energies, *args.window)
+        print(f"mean over {args.window[0]:g}-{args.window[1]:g} s: "
+              + " ".join(f"{name}={value:.6g}" for name, value in means.items()))
+    if args.csv:
+        energies.to_csv(args.csv, index=False)
+    if args.plot:
+        plot_energy(energies, args.plot)
+
+
+def run_velocity(args) -> None:
+    frames = read_frames(args.dumps)
+    field = VelocityField(frames, rpm=args.rpm, radius=args.radius, cell=_cell_size(args, frames), axis=args.axis,
+                          centre=args.centre, wall_tolerance=args.wall_tolerance,
+                          core_fraction=args.core_fraction).run().results
+    total = sum(field.layer_areas.values())
+    print("layer area_m2 fraction")
+    for layer in LAYERS:
+        area = field.layer_areas[layer]
+        print(f"{layer} {area:.6g} {area / total:.4f}")
+    if args.csv:
+        field.cells.to_csv(args.csv, index=False)
+    if args.plot:
+        plot_velocity_field(field, args.plot)
+
+
+def run_packing(args) -> None:
+    table = PackingFraction(read_frames(args.dumps), args.box, samples_log2=args.samples_log2,
+                            seed=args.seed).run().results
+    for step, packing in zip(table["step"], table["packing"]):
+        print(f"{step:d} {packing:.6f}")
+    if args.csv:
+        table.to_csv(args.csv, index=False)
+
+
+def run_plot_parameter(args) -> None:
+    table = pd.read_csv(args.table)
+    wanted = [name for name in (args.x, args.y, args.lower, args.upper, args.group) if name]
+    missing = [name for name in wanted if name not in table.columns]
+    if missing:
+        raise ValueError(f"{args.table}: no column(s) {', '.join(missing)}")
+    plot_parameter_study(table, args.x, args.y, args.out, args.lower, args.upper, args.group)
+
+
+def run_demo_report(args) -> None:
+    frames = read_frames(args.dumps)
+    run = RunDescription(model=args.model, rpm=args.rpm, sigma=args.sigma, wall_time=args.wall_time,
+                         dt=args.dt, t0=args.t0)
+    summary = write_demo_report(frames, args.out, run, cell=_cell_size(args, frames), axis=args.axis,
+                                species=_species_selection(args), min_per_cell=args.min_per_cell)
+    print(f"wrote {args.out}: mixing rate {summary['mixing_rate_per_s']:.4g} 1/s, "
+          f"final Lacey {summary['final_lacey']:.4f}")
+
+
+# -------------------------------------------------------------------- parser
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m postprocess",
+                                     description="Postprocessing of LIGGGHTS rotating-drum dumps.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    species, lacey = _species_options(), _lacey_options()
+
+    def command(name, handler, help_text, parents=()):
+        sub = commands.add_parser(name, help=help_text, description=help_text, parents=list(parents))
+        sub.set_defaults(handler=handler, subparser=sub)
+        return sub
+
+    def dumps_argument(sub):
+        sub.add_argument("dumps", nargs="+", metavar="DUMP",
+                         help="dump files or quoted glob patterns (.vtk: dump custom/vtk; else dump custom text)")
+
+    sub = command("lacey", run_lacey, "Lacey mixing index per frame; prints '<step> <lacey>' lines.",
+                  (lacey, species))
+    dumps_argument(sub)
+    sub.add_argument("--csv", metavar="OUT", help="also write columns step,lacey (and time with --dt)")
+    sub.add_argument("--dt", type=positive_float, help="timestep size in s, adds a time column to --csv")
+
+    sub = command("sensitivity", run_sensitivity, "Lacey index against cell size.", (lacey, species))
+    dumps_argument(sub)
+    sub.add_argument("--cells", nargs="+", type=positive_float, required=True, metavar="SIZE",
+                     help="cell edges in m")
+
+    sub = command("mixing-rate", run_mixing_rate,
+                  "Fit I(t) = I0 + (If - I0) erf(R_m t) to a Lacey CSV; "
+                  "prints R_m and its 95 percent confidence interval.")
+    sub.add_argument("csv", metavar="CSV", help="table with lacey and time (or step with --dt)")
+    sub.add_argument("--dt", type=positive_float, help="timestep size in s (if the CSV has no time column)")
+    sub.add_argument("--t0", type=float, default=0.0, help="time rotation starts, s (default: 0)")
+    sub.add_argument("--fix-i0", type=float, metavar="VALUE", help="hold I0 at VALUE (default: fitted)")
+    sub.add_argument("--fix-if", type=float, metavar="VALUE", help="hold If at VALUE (default: fitted)")
+
+    sub = command("energy", run_energy, "Translational and rotational kinetic energy per frame.")
+    dumps_argument(sub)
+    sub.add_argument("--dt", type=positive_float, help="timestep size in s (adds time = step*dt - t0)")
+    sub.add_argument("--t0", type=float, default=0.0, help="time rotation starts, s (default: 0)")
+    sub.add_argument("--window", nargs=2, type=float, metavar=("START", "END"),
+                     help="also print the mean over START <= time <= END (the paper uses 3 10)")
+    sub.add_argument("--csv", metavar="OUT")
+    sub.add_argument("--plot", metavar="PNG")
+
+    sub = command("velocity", run_velocity, "Time-averaged cross-section velocity field and layer areas.")
+    dumps_argument(sub)
+    sub.add_argument("--rpm", type=float, required=True,
+                     help="drum speed, rev/min; sign = direction (right-hand rule about +axis)")
+    sub.add_argument("--radius", type=positive_float, required=True, help="drum inner radius, m")
+    sub.add_argument("--axis", choices="xyz", default="z", help="drum axis (default: z)")
+    sub.add_argument("--centre", nargs=2, type=float, default=(0.0, 0.0), metavar=("P", "Q"),
+                     help="axis position in the plane coordinates (default: 0 0)")
+    sub.add_argument("--cell", type=positive_float, help="cell edge in m (default: 3 particle diameters)")
+    sub.add_argument("--wall-tolerance", type=positive_float, default=0.2,
+                     help="|u - u_solid_body| <= this x wall speed counts as wall-carried (default: 0.2)")
+    sub.add_argument("--core-fraction", type=positive_float, default=0.1,
+                     help="|u| < this x wall speed counts as core (default: 0.1)")
+    sub.add_argument("--csv", metavar="OUT", help="per-cell table")
+    sub.add_argument("--plot", metavar="PNG", help="quiver plot with layers")
+
+    sub = command("packing", run_packing, "Solid volume fraction in a box control volume.")
+    dumps_argument(sub)
+    sub.add_argument("--box", nargs=6, type=float, required=True,
+                     metavar=("XLO", "XHI", "YLO", "YHI", "ZLO", "ZHI"))
+    sub.add_argument("--samples-log2", type=positive_int, default=14,
+                     help="2**N quasi-random points per particle cut by the box (default: 14)")
+    sub.add_argument("--seed", type=int, default=0)
+    sub.add_argument("--csv", metavar="OUT")
+
+    sub = command("plot-parameter", run_plot_parameter,
+                  "Plot a column against a parameter from a table (e.g. mixing rate vs rpm, packing vs sigma).")
+    sub.add_argument("table", metavar="CSV")
+    sub.add_argument("--x", required=True, help="parameter column, e.g. rpm, fill, sigma")
+    sub.add_argument("--y", required=True, help="value column, e.g. mixing_rate_per_s, packing")
+    sub.add_argument("--lower", help="column with the lower error bound")
+    sub.add_argument("--upper", help="column with the upper error bound")
+    sub.add_argument("--group", help="one line per value of this column (e.g. model)")
+    sub.add_argument("--out", required=True, metavar="PNG")
+
+    sub = command("demo-report", run_demo_report,
+                  "Write lacey.csv, lacey.png, snapshots.png, energy.png, summary.json for one run. "
+                  "Dumps need id, the species column, x y z, vx vy vz, omegax omegay omegaz, mass and "
+                  "shapex/y/z + quat1..4 (or radius for spheres).",
+                  (lacey, species))
+    sub.add_argument("--dumps", nargs="+", required=True, metavar="GLOB", help="dump files or quoted glob")
+    sub.add_argument("--out", required=True, help="output directory")
+    sub.add_argument("--rpm", type=float, required=True, help="drum speed, rev/min")
+    sub.add_argument("--sigma", type=float, required=True, help="particle aspect ratio c/a")
+    sub.add_argument("--model", required=True, help="label of the particle model, e.g. superquadric")
+    sub.add_argument("--wall-time", type=float, required=True, metavar="T",
+                     help="wall-clock time of the simulation, s")
+    sub.add_argument("--t0", type=float, required=True, help="time rotation starts, s")
+    sub.add_argument("--dt", type=positive_float, required=True, help="timestep size, s")
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        args.handler(args)
+    except (ValueError, OSError) as err:
+        args.subparser.error(str(err))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,33 @@
+"""Common frame-loop for analyses (in the style of MDAnalysis' AnalysisBase)."""
+
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+import pandas as pd
+
+from .readers import Frame
+
+
+class FrameAnalysis:
+    """Apply ``_single_frame`` to every frame, then ``_conclude`` the rows.
+
+    After :meth:`run`, ``results`` holds the analysis output; by default a
+    DataFrame with one row per frame (the dicts returned by ``_single_frame``).
+    """
+
+    def __init__(self, frames: Iterable[Frame]):
+        self.frames = list(frames)
+        if not self.frames:
+            raise ValueError(f"{type(self).__name__}: no frames to analyse")
+        self.results: Any = None
+
+    def _single_frame(self, frame: Frame) -> dict:
+        raise NotImplementedError
+
+    def _conclude(self, rows: list[dict]) -> Any:
+        return pd.DataFrame(rows)
+
+    def run(self) -> "FrameAnalysis":
+        self.results = self._conclude([self._single_frame(frame) for frame in self.frames])
+        return self

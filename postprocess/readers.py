@@ -1,0 +1,337 @@
+"""Readers for LIGGGHTS particle dumps.
+
+A :class:`Frame` is one dump time step: the step number plus a pandas
+DataFrame with one row per atom, rows sorted by ``id``.  Both readers
+produce the same column names for the same data:
+
+* ``dump custom`` text files: columns are named by the ``ITEM: ATOMS`` line.
+* ``dump custom/vtk`` legacy files (VTK 5.1 POLYDATA): points become
+  ``x y z``; a 3-component array ``v`` becomes ``vx vy vz`` (LIGGGHTS builds
+  the array name by cutting the text column name at its first ``x``, so
+  ``omega``, ``f``, ``tq``, ``angmom`` map back the same way); the 9-component
+  ``TENSOR`` array, which LIGGGHTS writes instead of ``quat1..quat4``,
+  becomes ``quat1..quat4`` again.
+
+TENSOR layout (checked against LIGGGHTS ``DumpParticle::pack_tensor`` and
+the superquadric tutorial, where ``quat 1 0 0 0.5`` — a +0.5 degree turn about
+x — is written as ``1 0 0  0 c -s  0 s c``): the nine values are the
+rotation matrix R of the quaternion in row-major order, ``T[3*i + j] =
+R[i][j]``, with R mapping body-frame vectors to the global frame.  The
+quaternion recovered from R is scalar-first (``quat1`` = w, as in LIGGGHTS)
+with the sign chosen so that w >= 0 (q and -q are the same orientation).
+"""
+
+from __future__ import annotations
+
+import glob
+import io
+import re
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import numpy as np
+import pandas as pd
+from scipy.spatial.transform import Rotation
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow, vtkStringOutputWindow
+from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkIOLegacy import vtkGenericDataObjectReader
+
+QUATERNION_COLUMNS = ["quat1", "quat2", "quat3", "quat4"]
+INTEGER_COLUMNS = ("id", "type")
+LEADING_COLUMNS = ("id", "type", "x", "y", "z")
+# A 3-component array written by a compute/fix, e.g. "c_foo[1-3]".
+_COMPONENT_RANGE = re.compile(r"^(.*)\[(\d+)-(\d+)\]$")
+_FIRST_NUMBER = re.compile(r"\d+")
+
+
+@dataclass
+class Frame:
+    """One dump time step."""
+
+    step: int
+    atoms: pd.DataFrame
+    source: str = ""
+    # Text dumps carry the box as [[lo, hi], ...]; VTK particle dumps do not.
+    box: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.atoms)
+
+    def array(self, columns: str | Sequence[str]) -> np.ndarray:
+        """Writable float copy of atom columns (pandas hands out read-only
+        views, which scipy's compiled routines refuse)."""
+        return np.array(self.atoms[columns], dtype=float)
+
+
+def _canonical(atoms: pd.DataFrame, columns: Sequence[str] | None, source: str) -> pd.DataFrame:
+    """Same table whichever format it came from: rows sorted by id (LIGGGHTS
+    writes processor order), id/type as int64 and all else float64 (a text
+    column of whole numbers would otherwise come out int), id type x y z first
+    and the other columns in file order."""
+    if "id" in atoms.columns:
+        atoms = atoms.sort_values("id", kind="stable")
+    atoms = atoms.reset_index(drop=True).astype(
+        {name: np.int64 if name in INTEGER_COLUMNS else np.float64 for name in atoms.columns})
+    leading = [name for name in LEADING_COLUMNS if name in atoms.columns]
+    atoms = atoms[leading + [name for name in atoms.columns if name not in leading]]
+    if columns is None:
+        return atoms
+    unknown = [name for name in columns if name not in atoms.columns]
+    if unknown:
+        raise ValueError(
+            f"{source}: unknown column(s) {', '.join(unknown)}; "
+            f"available: {' '.join(atoms.columns)}"
+        )
+    return atoms[list(columns)]
+
+
+# --------------------------------------------------------------------------
+# dump custom (text)
+
+
+class _Lines:
+    """Line cursor that reports positions as 1-based file line numbers."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self.lines = path.read_text().splitlines()
+        self.index = 0
+
+    def error(self, message: str, line_number: int | None = None) -> ValueError:
+        number = self.index + 1 if line_number is None else line_number
+        return ValueError(f"{self.path}: line {number}: {message}")
+
+    def at_end(self) -> bool:
+        # Trailing blank lines are not a frame.
+        return all(not line.strip() for line in self.lines[self.index:])
+
+    def next(self, what: str) -> str:
+        if self.index >= len(self.lines):
+            raise self.error(f"expected {what}, file ends")
+        line = self.lines[self.index]
+        self.index += 1
+        return line
+
+    def expect_item(self, item: str) -> str:
+        """Consume an 'ITEM: <item> ...' line and return the text after the item name."""
+        line = self.next(f"'ITEM: {item}'").strip()
+        if not line.startswith(f"ITEM: {item}"):
+            raise self.error(f"expected 'ITEM: {item}', got {line!r}", self.index)
+        return line[len(f"ITEM: {item}"):].strip()
+
+    def expect_int(self, what: str) -> int:
+        line = self.next(what).strip()
+        try:
+            return int(line)
+        except ValueError:
+            raise self.error(f"expected {what} (an integer), got {line!r}", self.index) from None
+
+
+def _read_atom_table(cursor: _Lines, columns: list[str], count: int) -> pd.DataFrame:
+    first_line = cursor.index + 1
+    rows = cursor.lines[cursor.index:cursor.index + count]
+    if len(rows) < count:
+        raise cursor.error(f"expected {count} atom rows, file ends after {len(rows)}", len(cursor.lines))
+    cursor.index += count
+    if count == 0:
+        return pd.DataFrame({name: pd.Series(dtype=float) for name in columns})
+    try:
+        atoms = pd.read_csv(
+            io.StringIO("\n".join(rows)), sep=r"\s+", header=None, names=columns,
+            index_col=False, skip_blank_lines=False,
+        )
+    except pd.errors.ParserError as err:
+        # pandas reports "Expected N fields in line K, saw M" relative to the block.
+        match = re.search(r"line (\d+)", str(err))
+        line = first_line + int(match.group(1)) - 1 if match else first_line
+        raise cursor.error(f"expected {len(columns)} values per atom row ({err})", line) from None
+    numeric = atoms.apply(pd.to_numeric, errors="coerce")
+    bad_rows = np.flatnonzero(numeric.isna().any(axis=1).to_numpy())
+    if bad_rows.size:
+        row = bad_rows[0]
+        raise cursor.error(
+            f"atom row is missing a value or holds a non-number: {rows[row].strip()!r} "
+            f"(columns: {' '.join(columns)})",
+            first_line + row,
+        )
+    return numeric
+
+
+def read_text_dump(path: str | Path, columns: Sequence[str] | None = None) -> list[Frame]:
+    """Read every frame of a LIGGGHTS/LAMMPS ``dump custom`` text file.
+
+    ``columns`` optionally restricts the atom columns kept; naming a column the
+    dump does not have raises ValueError.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such dump file")
+    cursor = _Lines(path)
+    frames = []
+    while not cursor.at_end():
+        cursor.expect_item("TIMESTEP")
+        step = cursor.expect_int("the timestep")
+        cursor.expect_item("NUMBER OF ATOMS")
+        count = cursor.expect_int("the number of atoms")
+        cursor.expect_item("BOX BOUNDS")
+        box_lines = [cursor.next("a box bounds line") for _ in range(3)]
+        try:
+            box = np.array([[float(v) for v in line.split()[:2]] for line in box_lines])
+        except ValueError:
+            raise cursor.error(f"box bounds are not numbers: {box_lines}", cursor.index - 2) from None
+        names = cursor.expect_item("ATOMS").split()
+        if not names:
+            raise cursor.error("'ITEM: ATOMS' line names no columns", cursor.index)
+        atoms = _read_atom_table(cursor, names, count)
+        frames.append(Frame(step, _canonical(atoms, columns, str(path)), str(path), box))
+    if not frames:
+        raise ValueError(f"{path}: line 1: file holds no frames")
+    return frames
+
+
+# --------------------------------------------------------------------------
+# dump custom/vtk (legacy VTK)
+
+
+@contextmanager
+def _captured_vtk_messages():
+    """Collect VTK error text instead of letting VTK print it to the terminal."""
+    window = vtkStringOutputWindow()
+    previous_window = vtkOutputWindow.GetInstance()
+    # vtkLogger has no getter for the stderr level; with only the stderr sink
+    # (the default) the global cutoff is that level.
+    previous_verbosity = vtkLogger.GetCurrentVerbosityCutoff()
+    vtkOutputWindow.SetInstance(window)
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+    try:
+        yield window
+    finally:
+        vtkOutputWindow.SetInstance(previous_window)
+        vtkLogger.SetStderrVerbosity(previous_verbosity)
+
+
+def _vtk_error_summary(text: str) -> str:
+    """First error message of VTK's output, without its source-file banner."""
+    messages = [
+        line.split("): ", 1)[1]
+        for line in text.splitlines()
+        if "): " in line and not line.startswith(("ERROR:", "Warning:"))
+    ]
+    return messages[0] if messages else text.strip()
+
+
+def step_from_file_name(path: str | Path) -> int:
+    """LIGGGHTS replaces the '*' of the dump file pattern by the step,
+    e.g. ``dump10000.superq.vtk``; the first number in the name is taken."""
+    match = _FIRST_NUMBER.search(Path(path).name)
+    if match is None:
+        raise ValueError(f"{path}: cannot tell the step: no number in the file name")
+    return int(match.group())
+
+
+def _point_data_columns(name: str, values: np.ndarray) -> dict[str, np.ndarray]:
+    if values.ndim == 1:
+        return {name: values}
+    if name == "TENSOR":
+        quaternions = Rotation.from_matrix(values.reshape(-1, 3, 3)).as_quat(scalar_first=True)
+        quaternions *= np.where(quaternions[:, :1] < 0, -1.0, 1.0)
+        return dict(zip(QUATERNION_COLUMNS, quaternions.T))
+    component_range = _COMPONENT_RANGE.match(name)
+    if component_range:
+        prefix, first, last = component_range.groups()
+        names = [f"{prefix}[{i}]" for i in range(int(first), int(last) + 1)]
+    else:
+        names = [name + axis for axis in "xyz"]
+    if len(names) != values.shape[1]:
+        raise ValueError(f"array {name!r} has {values.shape[1]} components, expected {len(names)}")
+    return dict(zip(names, values.T))
+
+
+def read_vtk_dump(path: str | Path, columns: Sequence[str] | None = None, step: int | None = None) -> Frame:
+    """Read one LIGGGHTS ``dump custom/vtk`` legacy file (POLYDATA, ASCII or binary).
+
+    The legacy file does not store the step, so it is taken from the file name
+    unless ``step`` is given.  Positions come from the points, which LIGGGHTS
+    writes in single precision.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such dump file")
+    step = step_from_file_name(path) if step is None else step
+    reader = vtkGenericDataObjectReader()
+    reader.SetFileName(str(path))
+    with _captured_vtk_messages() as messages:
+        reader.Update()
+    vtk_errors = messages.GetOutput()
+    data = reader.GetOutput()
+    if not isinstance(data, vtkPolyData):
+        kind = type(data).__name__ if data is not None else "nothing"
+        detail = _vtk_error_summary(vtk_errors) if vtk_errors else f"dataset is {kind}"
+        raise ValueError(f"{path}: not a particle dump (POLYDATA): {detail}")
+    if "ERROR" in vtk_errors:
+        raise ValueError(f"{path}: truncated or malformed VTK file: {_vtk_error_summary(vtk_errors)}")
+
+    count = data.GetNumberOfPoints()
+    points = data.GetPoints()
+    positions = vtk_to_numpy(points.GetData()) if points else np.empty((0, 3))
+    point_data = data.GetPointData()
+    if count and not point_data.GetNumberOfArrays():
+        # VTK accepts a file cut right after POINT_DATA without complaint.
+        raise ValueError(f"{path}: positions but no per-atom arrays (truncated after the points?)")
+    table: dict[str, np.ndarray] = {}
+    for index in range(point_data.GetNumberOfArrays()):
+        array = point_data.GetArray(index)
+        values = vtk_to_numpy(array)
+        if len(values) != count:
+            raise ValueError(f"{path}: array {array.GetName()!r} has {len(values)} values for {count} points")
+        try:
+            table.update(_point_data_columns(array.GetName(), values))
+        except ValueError as err:
+            raise ValueError(f"{path}: {err}") from None
+    atoms = pd.DataFrame({**dict(zip("xyz", positions.T)), **table})
+    return Frame(step, _canonical(atoms, columns, str(path)), str(path))
+
+
+# --------------------------------------------------------------------------
+
+
+def expand_paths(patterns: Iterable[str | Path]) -> list[Path]:
+    """Expand glob patterns (kept as given when they hold no wildcard)."""
+    paths = []
+    for pattern in patterns:
+        text = str(pattern)
+        if glob.has_magic(text):
+            matches = sorted(glob.glob(text))
+            if not matches:
+                raise FileNotFoundError(f"{text}: pattern matches no file")
+            paths.extend(Path(match) for match in matches)
+        else:
+            paths.append(Path(text))
+    return paths
+
+
+def is_bounding_box_file(path: Path) -> bool:
+    # dump custom/vtk writes dumpboundingBox_<step>.* next to the particle files,
+    # so the usual pattern dump*.vtk matches them too; they hold no particles.
+    return path.name.startswith("dumpboundingBox")
+
+
+def read_frames(paths: Iterable[str | Path], columns: Sequence[str] | None = None) -> list[Frame]:
+    """Read dump files (paths or glob patterns) into frames sorted by step.
+
+    Files ending in ``.vtk`` go to :func:`read_vtk_dump`, all others to
+    :func:`read_text_dump`.  LIGGGHTS bounding-box companion files are skipped.
+    """
+    files = [path for path in expand_paths(paths) if not is_bounding_box_file(path)]
+    if not files:
+        raise ValueError("no dump files given")
+    frames: list[Frame] = []
+    for path in files:
+        if path.suffix.lower() == ".vtk":
+            frames.append(read_vtk_dump(path, columns))
+        else:
+            frames.extend(read_text_dump(path, columns))
+    return sorted(frames, key=lambda frame: frame.step)

@@ -1,0 +1,62 @@
+"""End to end: a shortened main job (mk/demo.sh) and the study job list."""
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from conftest import REPO, mpi_env
+
+SUMMARY_KEYS = ["model", "particles", "revolutions", "rpm", "sigma", "mixing_rate_per_s",
+                "mixing_rate_ci95", "final_lacey", "wall_time_s"]
+
+
+def test_short_demo_writes_finite_summary(tmp_path):
+    out = tmp_path / "demo"
+    proc = subprocess.run(
+        ["sh", "mk/demo.sh", str(out), "-var", "N", "80", "-var", "revolutions", "0.5",
+         "-var", "fill_time", "0.15", "-var", "settle_time", "0.05", "-var", "dump_every_s", "0.02"],
+        cwd=REPO, env=dict(mpi_env(), PYTHON=sys.executable), capture_output=True, text=True,
+        errors="replace", timeout=900)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "rotate: 0.5 revolutions at 40 rpm" in proc.stdout, "progress lines reach the terminal"
+    for name in ["lacey.csv", "lacey.png", "snapshots.png", "energy.png", "summary.json"]:
+        assert (out / name).stat().st_size > 0, name
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(SUMMARY_KEYS) <= set(summary)
+    assert summary["model"] == "stock" and summary["particles"] == 80
+    assert summary["rpm"] == 40 and summary["sigma"] == 1.5
+    numbers = [summary[key] for key in SUMMARY_KEYS[2:] if key != "mixing_rate_ci95"] + summary["mixing_rate_ci95"]
+    assert all(math.isfinite(value) for value in numbers), summary
+    assert summary["revolutions"] == pytest.approx(0.5, abs=0.02)
+    low, high = summary["mixing_rate_ci95"]
+    assert low <= summary["mixing_rate_per_s"] <= high
+
+
+def study(*args):
+    return subprocess.run([sys.executable, "mk/study.py", *args], cwd=REPO, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_study_lists_each_run_once():
+    proc = study("list", "--scale", "demo")
+    assert proc.returncode == 0, proc.stderr
+    names = [line.split()[1] for line in proc.stdout.splitlines()]
+    assert len(names) == len(set(names)) == 33, "12 rpm + 8 fill + 5 more sigma runs + 8 packing runs"
+    assert "drum_periodic_sigma1_rpm30_D0.1" in names  # shared by the rpm, fill and sigma studies
+
+
+def test_study_writes_slurm_array(tmp_path):
+    script = tmp_path / "study.sbatch"
+    proc = study("slurm", "--scale", "paper", "--ntasks", "64", "-o", str(script))
+    assert proc.returncode == 0, proc.stderr
+    text = script.read_text()
+    assert "#SBATCH --array=0-32" in text and "#SBATCH --ntasks=64" in text
+    assert "mk/study.py run-one --scale paper --index $SLURM_ARRAY_TASK_ID" in text
+
+
+def test_study_rejects_unknown_job():
+    proc = study("run", "--only", "no_such_job")
+    assert proc.returncode == 2
+    assert "unknown job(s): no_such_job" in proc.stderr
