@@ -28,5 +28,6 @@ wait "$liggghts_pid"
 wall=$(awk -v start="$start" -v end="$(date +%s.%N)" 'BEGIN { printf "%.1f", end - start }')
 
 info() { awk -v key="$1" '$1 == key {print $2}' "$run/run_info.txt"; }
+# dump steps count from the start of rotation, so t0 = 0
 "$python" -m postprocess demo-report --dumps "$run/dump.*.txt" --out "$out" \
-  --model "$(info model)" --rpm "$(info rpm)" --sigma "$(info sigma)" --dt "$(info dt)" --wall-time "$wall"
+  --model "$(info model)" --rpm "$(info rpm)" --sigma "$(info sigma)" --dt "$(info dt)" --t0 0 --wall-time "$wall"

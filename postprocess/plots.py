@@ -84,15 +84,21 @@ def plot_cross_sections(frames: Sequence[Frame], path: str | Path, titles: Seque
                         species: SpeciesSelection = SpeciesSelection()) -> Path:
     """Particles of each frame projected on the plane perpendicular to the drum axis, coloured by species."""
     p_name, q_name = plane_axes(axis)
+    # one view for all panels, so the bed's motion between snapshots shows
+    points = np.vstack([frame.array([p_name, q_name]) for frame in frames])
+    low, high = points.min(axis=0), points.max(axis=0)
+    pad = 0.05 * float(np.max(high - low))
     fig, axes = _figure(len(frames), (4, 4))
     for ax, frame, title in zip(axes, frames, titles):
         in_mixture, is_first = species.split(frame)
         for colour, chosen in zip(SPECIES_COLOURS, (is_first, ~is_first)):
             atoms = frame.atoms[in_mixture & chosen]
-            ax.scatter(atoms[p_name], atoms[q_name], s=4, c=colour, linewidths=0)
+            ax.scatter(atoms[p_name], atoms[q_name], s=10, c=colour, linewidths=0)
         ax.set_title(f"{title} (step {frame.step})")
         ax.set_xlabel(f"{p_name} (m)")
         ax.set_ylabel(f"{q_name} (m)")
+        ax.set_xlim(low[0] - pad, high[0] + pad)
+        ax.set_ylim(low[1] - pad, high[1] + pad)
         ax.set_aspect("equal")
     return _save(fig, path)
 
