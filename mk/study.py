@@ -1,0 +1,235 @@
+"""The paper's parameter studies as a resumable job list (``make study``).
+
+    python mk/study.py list      --scale demo|paper
+    python mk/study.py run       --scale demo --np 2 [--only NAME ...]
+    python mk/study.py run-one   --scale paper --index K --np 64     (one job, e.g. a Slurm task)
+    python mk/study.py slurm     --scale paper --ntasks 64 --time 48:00:00 -o study.sbatch
+    python mk/study.py aggregate --scale demo
+
+Studies (Wang & Ji 2019, sections 4-5): mixing rate against rpm (spheres,
+sigma 0.5 and 3), against fill level (drum diameter at fixed N), against sigma,
+and the packing fraction against sigma. A job is done when its result.json
+exists; a job whose bed is settled resumes at the rotate stage. Results go to
+results/study/<scale>/<job>/, tables and figures to results/study/<scale>/.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from postprocess.geometry import default_cell_size  # noqa: E402
+from postprocess.lacey import LaceyIndex  # noqa: E402
+from postprocess.mixing_rate import MixingRateFit  # noqa: E402
+from postprocess.packing import PackingFraction  # noqa: E402
+from postprocess.plots import plot_parameter_study  # noqa: E402
+from postprocess.readers import read_frames  # noqa: E402
+
+SIGMAS = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]
+PAPER_DIAMETERS = [0.20, 0.22, 0.24, 0.28, 0.32]  # fill levels 22 % ... 8 % in the paper
+
+# Per scale: deck variables common to all drum jobs, and the factor on the paper's drum diameters.
+SCALES = {
+    "demo": dict(drum=dict(N=300, L=0.02, E=5e6, revolutions=3, fill_time=0.4, settle_time=0.2,
+                           thermo_every=20000),
+                 packing=dict(N=300, W=0.02, E=5e6), diameter_factor=0.5),
+    "paper": dict(drum=dict(N=10000, L=0.05, E=1e9, revolutions=5), packing=dict(N=2000, W=0.04, E=1e9),
+                  diameter_factor=1.0),
+}
+
+
+@dataclass(frozen=True)
+class Job:
+    study: str          # rpm | fill | sigma | packing
+    deck: str
+    variables: dict = field(hash=False)
+
+    @property
+    def name(self) -> str:
+        keys = ("sigma", "rpm", "D") if self.deck == "in.drum_periodic" else ("sigma",)
+        return f"{self.deck[3:]}_" + "_".join(f"{key}{self.variables[key]:g}" for key in keys)
+
+
+def model_for(sigma: float) -> str:
+    return "sphere" if sigma == 1.0 else "stock"
+
+
+def jobs_for(scale: str) -> list[Job]:
+    setup = SCALES[scale]
+    base_d = PAPER_DIAMETERS[0] * setup["diameter_factor"]
+
+    def drum(study, sigma, rpm, diameter=base_d):
+        return Job(study, "in.drum_periodic", dict(setup["drum"], sigma=sigma, rpm=rpm, D=round(diameter, 4),
+                                                   model=model_for(sigma)))
+
+    wanted = [drum("rpm", sigma, rpm) for sigma in (1.0, 0.5, 3.0) for rpm in (20, 30, 40, 50)]
+    wanted += [drum("fill", sigma, 30, d * setup["diameter_factor"]) for sigma in (1.0, 3.0) for d in PAPER_DIAMETERS]
+    wanted += [drum("sigma", sigma, 30) for sigma in SIGMAS]
+    wanted += [Job("packing", "in.packing", dict(setup["packing"], sigma=sigma, model=model_for(sigma)))
+               for sigma in SIGMAS]
+    unique = {}
+    for job in wanted:  # the same run can serve several studies
+        unique.setdefault(job.name, job)
+    return list(unique.values())
+
+
+def mesh_for(job: Job, job_dir: Path) -> Path:
+    """Each drum diameter gets its own shell mesh, generated next to the job."""
+    v = job.variables
+    mesh = job_dir / f"drum_D{v['D'] * 1000:g}_L{v['L'] * 1000:g}_shell.stl"
+    if not mesh.exists():
+        subprocess.run([sys.executable, str(REPO / "meshes" / "make_drum.py"), "--format", "ascii",
+                        "-D", str(v["D"]), "-L", str(v["L"]), "--segments", "96", "-o", str(mesh)],
+                       check=True, stdout=subprocess.DEVNULL)
+    return mesh
+
+
+def mpi_env() -> dict:
+    env = dict(os.environ)
+    if os.geteuid() == 0:
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    return env
+
+
+def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
+    variables = dict(job.variables, root=REPO, out=job_dir)
+    if job.deck == "in.drum_periodic":
+        variables["mesh"] = mesh_for(job, job_dir)
+        if (job_dir / "settled.restart").exists():
+            variables["start"] = "rotate"
+    command = ["mpirun", "-np", str(np_ranks), str(REPO / "build" / "liggghts"),
+               "-in", str(REPO / "inputs" / job.deck), "-log", str(job_dir / "log.liggghts")]
+    for key, value in variables.items():
+        command += ["-var", key, str(value)]
+    start = time.monotonic()
+    with open(job_dir / "screen.txt", "w") as screen:
+        subprocess.run(command, check=True, stdout=screen, stderr=subprocess.STDOUT, env=mpi_env())
+    return time.monotonic() - start
+
+
+def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
+    result = dict(job.variables, study=job.study, name=job.name, wall_time_s=wall_time)
+    if job.deck == "in.packing":
+        frame = read_frames([job_dir / "bed.txt"])[0]
+        v = job.variables
+        # control volume: full width, from 2 particle sizes above the floor to 2 below the bed top
+        margin = 4 * v.get("r_eq", 0.002)
+        top = float(frame.data["z"].quantile(0.9))
+        packing = PackingFraction([frame], (0, v["W"], 0, v["W"], margin, top - margin)).run().results
+        return dict(result, packing=float(packing["packing"].iloc[0]))
+    frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
+    dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+    lacey = LaceyIndex(frames, default_cell_size(frames[0])).run().results
+    lacey["time"] = lacey["step"] * dt
+    lacey.to_csv(job_dir / "lacey.csv", index=False)
+    fit = MixingRateFit(lacey["time"], lacey["lacey"]).run().results  # I0 and If free
+    return dict(result, mixing_rate_per_s=fit.rate, ci95_low=fit.ci95[0], ci95_high=fit.ci95[1],
+                final_lacey=float(lacey["lacey"].iloc[-1]))
+
+
+def run_job(job: Job, scale: str, np_ranks: int) -> None:
+    job_dir = REPO / "results" / "study" / scale / job.name
+    done = job_dir / "result.json"
+    if done.exists():
+        print(f"study: {job.name}: done, skipped")
+        return
+    job_dir.mkdir(parents=True, exist_ok=True)
+    print(f"study: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
+    wall_time = run_deck(job, job_dir, np_ranks)
+    done.write_text(json.dumps(analyse(job, job_dir, wall_time), indent=2))
+    print(f"study: {job.name}: finished in {wall_time:.0f} s", flush=True)
+
+
+def aggregate(scale: str) -> None:
+    import pandas as pd
+
+    folder = REPO / "results" / "study" / scale
+    rows = [json.loads(path.read_text()) for path in sorted(folder.glob("*/result.json"))]
+    if not rows:
+        print(f"study: no finished jobs in {folder}")
+        return
+    table = pd.DataFrame(rows)
+    table.to_csv(folder / "results.csv", index=False)
+    drums = table[table["study"] != "packing"]
+    base_d = PAPER_DIAMETERS[0] * SCALES[scale]["diameter_factor"]
+    figures = {
+        "rate_vs_rpm.png": (drums[drums["D"] == base_d], "rpm", "sigma"),
+        "rate_vs_sigma.png": (drums[(drums["D"] == base_d) & (drums["rpm"] == 30)], "sigma", None),
+        "rate_vs_diameter.png": (drums[drums["rpm"] == 30], "D", "sigma"),
+    }
+    for filename, (rows_, x, group) in figures.items():
+        if len(rows_) > 1:
+            plot_parameter_study(rows_, x, "mixing_rate_per_s", folder / filename, lower="ci95_low",
+                                 upper="ci95_high", group=group)
+    packing = table[table["study"] == "packing"]
+    if len(packing) > 1:
+        plot_parameter_study(packing, "sigma", "packing", folder / "packing_vs_sigma.png")
+    print(f"study: {len(table)} finished jobs aggregated into {folder}")
+
+
+def slurm_script(scale: str, ntasks: int, wall: str) -> str:
+    count = len(jobs_for(scale))
+    return f"""#!/bin/bash
+# One Slurm array task per study job; finished jobs are skipped on resubmission.
+# After all tasks: python mk/study.py aggregate --scale {scale}
+#SBATCH --job-name=drum-study-{scale}
+#SBATCH --array=0-{count - 1}
+#SBATCH --ntasks={ntasks}
+#SBATCH --time={wall}
+#SBATCH --output=results/study/{scale}/slurm-%A_%a.out
+cd {REPO}
+.venv/bin/python mk/study.py run-one --scale {scale} --index $SLURM_ARRAY_TASK_ID --np $SLURM_NTASKS
+"""
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True)
+    for name in ("list", "run", "run-one", "slurm", "aggregate"):
+        sub = commands.add_parser(name)
+        sub.add_argument("--scale", choices=SCALES, default="demo")
+        if name in ("run", "run-one"):
+            sub.add_argument("--np", type=int, default=2, help="MPI ranks per job")
+        if name == "run":
+            sub.add_argument("--only", nargs="+", metavar="NAME", help="run only these jobs (see list)")
+        if name == "run-one":
+            sub.add_argument("--index", type=int, required=True)
+        if name == "slurm":
+            sub.add_argument("--ntasks", type=int, default=32)
+            sub.add_argument("--time", default="48:00:00")
+            sub.add_argument("-o", "--output", required=True)
+    args = parser.parse_args(argv)
+    jobs = jobs_for(args.scale)
+    if args.command == "list":
+        for index, job in enumerate(jobs):
+            print(f"{index:3d} {job.name:40s} {job.study}")
+    elif args.command == "run":
+        names = {job.name for job in jobs}
+        unknown = set(args.only or []) - names
+        if unknown:
+            parser.error(f"unknown job(s): {', '.join(sorted(unknown))}; see `list`")
+        for job in jobs:
+            if not args.only or job.name in args.only:
+                run_job(job, args.scale, args.np)
+        aggregate(args.scale)
+    elif args.command == "run-one":
+        if not 0 <= args.index < len(jobs):
+            parser.error(f"--index must be in 0..{len(jobs) - 1}, got {args.index}")
+        run_job(jobs[args.index], args.scale, args.np)
+    elif args.command == "slurm":
+        Path(args.output).write_text(slurm_script(args.scale, args.ntasks, args.time))
+        print(f"study: wrote {args.output} ({len(jobs)} array tasks)")
+    else:
+        aggregate(args.scale)
+
+
+if __name__ == "__main__":
+    main()
