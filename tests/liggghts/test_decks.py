@@ -28,7 +28,7 @@ def read_last_frame(path):
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])
-@pytest.mark.parametrize("model", ["stock", "sphere"])
+@pytest.mark.parametrize("model", ["stock", "sphere", "addon"])
 def test_drum_periodic_stages_run(liggghts, tmp_path, model, np_ranks):
     out = tmp_path / "out"
     proc = liggghts(INPUTS / "in.drum_periodic", np=np_ranks, root=REPO, out=out, model=model,
@@ -64,7 +64,7 @@ def test_drum_validation_runs_closed_drum(liggghts, tmp_path, np_ranks):
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])
-@pytest.mark.parametrize("model", ["stock", "sphere"])
+@pytest.mark.parametrize("model", ["stock", "sphere", "addon"])
 def test_packing_writes_bed(liggghts, tmp_path, model, np_ranks):
     out = tmp_path / "out"
     proc = liggghts(INPUTS / "in.packing", np=np_ranks, root=REPO, out=out, model=model,
@@ -82,7 +82,7 @@ def test_dt_above_rayleigh_fraction_warns(liggghts, tmp_path):
 
 @pytest.mark.parametrize("variables, message", [
     (dict(model="sphere", sigma=1.5), "ERROR: model sphere needs sigma = 1 and n = 2 (got sigma = 1.5, n = 2)"),
-    (dict(model="addon"), "ERROR: model addon is not available in this build yet"),
+    (dict(model="hooke"), "Cannot open input script"),  # the file name, lib/model_hooke.in, follows
 ])
 def test_bad_model_choice_is_a_clear_error(liggghts, tmp_path, variables, message):
     proc = liggghts(INPUTS / "in.drum_periodic", check=False, root=REPO, out=tmp_path / "out",
