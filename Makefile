@@ -48,9 +48,10 @@ test-cpp: deps
 	  ctest --test-dir $(BUILD)/tests-cpp --output-on-failure; fi
 
 # The main job: a small drum on NP ranks, then results/demo/{lacey.csv,lacey.png,
-# snapshots.png,energy.png,summary.json}. MODEL=stock|sphere|addon.
+# snapshots.png,energy.png,summary.json}. MODEL=addon|stock (sphere needs sigma 1).
+MODEL ?= addon
 demo: liggghts
-	NP=$(NP) PYTHON=$(PYTHON) sh mk/demo.sh results/demo
+	NP=$(NP) MODEL=$(MODEL) PYTHON=$(PYTHON) sh mk/demo.sh results/demo
 
 # The paper's sweeps as a resumable job list; SCALE=demo|paper, NP ranks.
 SCALE ?= demo

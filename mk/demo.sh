@@ -7,7 +7,7 @@ set -eu
 out=${1:-results/demo}
 [ $# -gt 0 ] && shift
 np=${NP:-2}
-model=${MODEL:-stock}
+model=${MODEL:-addon}
 python=${PYTHON:-.venv/bin/python}
 run="$out/run"
 mkdir -p "$run"

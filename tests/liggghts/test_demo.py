@@ -25,7 +25,7 @@ def test_short_demo_writes_finite_summary(tmp_path):
         assert (out / name).stat().st_size > 0, name
     summary = json.loads((out / "summary.json").read_text())
     assert set(SUMMARY_KEYS) <= set(summary)
-    assert summary["model"] == "stock" and summary["particles"] == 80
+    assert summary["model"] == "addon" and summary["particles"] == 80
     assert summary["rpm"] == 40 and summary["sigma"] == 1.5
     numbers = [summary[key] for key in SUMMARY_KEYS[2:] if key != "mixing_rate_ci95"] + summary["mixing_rate_ci95"]
     assert all(math.isfinite(value) for value in numbers), summary
