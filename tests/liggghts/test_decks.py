@@ -51,10 +51,22 @@ def test_drum_periodic_stages_run(liggghts, tmp_path, model, np_ranks):
     assert "rotate: 0.01 revolutions" in resumed.stdout
 
 
-@pytest.mark.parametrize("np_ranks", [1, 2])
-def test_drum_validation_runs_closed_drum(liggghts, tmp_path, np_ranks):
+def test_drum_resumes_from_the_filled_bed(liggghts, tmp_path):
     out = tmp_path / "out"
-    proc = liggghts(INPUTS / "in.drum_validation", np=np_ranks, root=REPO, out=out, **TINY_VALIDATION)
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, **TINY_DRUM, **sigma_for("stock"))
+    (out / "settled.restart").unlink()
+    resumed = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, start="settle", **TINY_DRUM,
+                       **sigma_for("stock"))
+    assert "fill:" not in resumed.stdout and "settle" in resumed.stdout
+    assert (out / "settled.restart").exists()
+    assert len(read_last_frame(sorted(out.glob("dump.*.txt"))[-1])) == 40
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+@pytest.mark.parametrize("model", ["stock", "addon"])  # sigma = 2: model sphere does not apply
+def test_drum_validation_runs_closed_drum(liggghts, tmp_path, model, np_ranks):
+    out = tmp_path / "out"
+    proc = liggghts(INPUTS / "in.drum_validation", np=np_ranks, root=REPO, out=out, model=model, **TINY_VALIDATION)
     assert "fill: inserted 40 of 40 particles" in proc.stdout
     a, c = map(float, re.search(r"shape: a = b = (\S+) m, c = (\S+) m", proc.stdout).groups())
     assert (a, c) == (pytest.approx(0.0025, rel=1e-12), pytest.approx(0.005, rel=1e-12)), "Table 1: 2a = 5 mm, 2c = 10 mm"
