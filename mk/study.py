@@ -105,6 +105,8 @@ def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
         variables["mesh"] = mesh_for(job, job_dir)
         if (job_dir / "settled.restart").exists():
             variables["start"] = "rotate"
+        for stale in job_dir.glob("dump.*.txt"):  # from an interrupted rotate stage
+            stale.unlink()
     command = ["mpirun", "-np", str(np_ranks), str(REPO / "build" / "liggghts"),
                "-in", str(REPO / "inputs" / job.deck), "-log", str(job_dir / "log.liggghts")]
     for key, value in variables.items():
