@@ -4,7 +4,9 @@ import subprocess
 
 import numpy as np
 import pytest
+import vtk
 from scipy.spatial.transform import Rotation
+from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import DECKS, LIGGGHTS, mpi_env
 
@@ -52,9 +54,6 @@ def test_asymmetric_collision_across_ranks_agrees_to_solver_tolerance(liggghts, 
 
 
 def test_vtk_dump_reads_back_shape_and_orientation(liggghts, tmp_path):
-    vtk = pytest.importorskip("vtk")  # in requirements.txt; a missing package is a setup error
-    from vtk.util.numpy_support import vtk_to_numpy
-
     liggghts(DECKS / "in.vtk_dump")
     reader = vtk.vtkGenericDataObjectReader()
     reader.SetFileName(str(tmp_path / "dump0.superq.vtk"))
