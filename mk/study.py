@@ -124,7 +124,7 @@ def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
         v = job.variables
         # control volume: full width, from 2 particle sizes above the floor to 2 below the bed top
         margin = 4 * v.get("r_eq", 0.002)
-        top = float(frame.data["z"].quantile(0.9))
+        top = float(frame.atoms["z"].quantile(0.9))
         packing = PackingFraction([frame], (0, v["W"], 0, v["W"], margin, top - margin)).run().results
         return dict(result, packing=float(packing["packing"].iloc[0]))
     frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
