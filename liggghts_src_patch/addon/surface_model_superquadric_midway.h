@@ -21,7 +21,10 @@
               with the lower tag, so both ranks and both orders of a pair
               solve the same problem; sqmidway_reff: the mean-curvature R*
               (eq. 6, capped) for `hertz/curvature`, published through
-              cmb->add_history_offset("sqmidway_reff").
+              cmb->add_history_offset("sqmidway_reff"); sqmidway_ri, sqmidway_rj:
+              the capped local radii R_i, R_j of sidata.i and sidata.j at their
+              surface points (wall: R_i, and 0), for rolling_friction
+              cdt/curvature (eq. 9).
    Walls: fix wall/gran detects superquadric-wall contacts itself (stock
    plane_intersection / resolveTriSuperquadricContact) and supplies the
    normal and a point of the (tangent) plane; this model then re-solves the
@@ -59,6 +62,7 @@ namespace ContactModels
     enum { WARM_FLAG = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU };
     int warm_offset;
     int reff_offset;
+    int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
     bool warned_failure;
@@ -108,6 +112,9 @@ namespace ContactModels
       hsetup->add_history_value("sqmidway_mu", "0");
       reff_offset = hsetup->add_history_value("sqmidway_reff", "0");
       cmb->add_history_offset("sqmidway_reff", reff_offset);
+      radius_offset = hsetup->add_history_value("sqmidway_ri", "0");
+      hsetup->add_history_value("sqmidway_rj", "0");
+      cmb->add_history_offset("sqmidway_ri", radius_offset);
     }
 
     ~SurfaceModel()
@@ -171,7 +178,11 @@ namespace ContactModels
       put(c.contactPoint, sidata.contact_point);
       sidata.deltan = c.overlap;
       sidata.reff = sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
-      if (hist) hist[reff_offset] = c.effectiveRadius;
+      if (hist) {
+        hist[reff_offset] = c.effectiveRadius;
+        hist[radius_offset] = iFirst ? c.radiusI : c.radiusJ;
+        hist[radius_offset + 1] = iFirst ? c.radiusJ : c.radiusI;
+      }
       return true;
     }
 
@@ -205,12 +216,20 @@ namespace ContactModels
       if (w.status == sqmidway::ContactStatus::CONTACT) {
         sidata.deltan = w.overlap;
         put(w.contactPoint, sidata.contact_point);
-        if (sidata.contact_history) sidata.contact_history[reff_offset] = w.effectiveRadius;
+        if (sidata.contact_history) {
+          sidata.contact_history[reff_offset] = w.effectiveRadius;
+          sidata.contact_history[radius_offset] = w.particleRadius;
+          sidata.contact_history[radius_offset + 1] = 0.0;  // a wall has no curvature radius of its own here
+        }
       } else {
         // stock detection and the exact plane disagree at grazing incidence, or the solve failed: no force
         if (w.status == sqmidway::ContactStatus::FAILED) { ++diag.failures; countFailure("wall"); }
         sidata.deltan = 0.0;
-        if (sidata.contact_history) sidata.contact_history[reff_offset] = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
+        if (sidata.contact_history) {
+          sidata.contact_history[reff_offset] = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
+          sidata.contact_history[radius_offset] = sidata.contact_history[reff_offset];
+          sidata.contact_history[radius_offset + 1] = 0.0;
+        }
       }
     }
 
