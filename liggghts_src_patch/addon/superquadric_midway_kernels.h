@@ -20,13 +20,14 @@
 namespace sqmidway {
 
 struct SolverSettings {
-  double residualTolerance = 1e-12;   // on |grad G_i + mu^2 grad G_j| / |grad G_i| and on |G_i - G_j|
+  double residualTolerance = 1e-10;   // on |grad G_i + mu^2 grad G_j| / |grad G_i| and on |G_i - G_j|
   double roundingFloorResidual = 1e-9;  // accepted when Newton's step has shrunk to round-off
   double flatPatchResidual = 1e-7;      // accepted where the Jacobian is singular (parallel flat faces)
   int maxNewtonIterations = 25;
   int maxDampedIterations = 80;
   int maxBisectionSteps = 64;
   int maxPolishIterations = 8;  // plain Newton after the bisection
+  int coldStartRefinements = 3;  // support-point updates of the cold start's common normal (0: centre line)
   double curvatureCapFactor = 10.0;   // local radius R <= curvatureCapFactor * volume-equivalent radius
 };
 
@@ -38,6 +39,8 @@ struct Diagnostics {
   std::uint64_t robustFallbacks = 0;  // that failed too, bisection on the weight of the two gauges
   std::uint64_t wallFallbacks = 0;    // cylinder: the sampled maximum needed refinement
   std::uint64_t failures = 0;         // FAILED results (no force)
+  std::uint64_t closedFormSolves = 0; // sphere-sphere pairs, no iteration
+  std::uint64_t prescreened = 0;      // rejected by the bounding-box test, no iteration
   double meanColdIterations() const { return coldSolves ? double(coldIterations) / double(coldSolves) : 0.0; }
   double meanWarmIterations() const { return warmSolves ? double(warmIterations) / double(warmSolves) : 0.0; }
 };
@@ -53,7 +56,7 @@ struct MidwayPoint {
 
 struct PairContact {
   ContactStatus status = ContactStatus::FAILED;  // FAILED: nothing below is meaningful, apply no force
-  MidwayPoint midway;            // also set for NO_CONTACT
+  MidwayPoint midway;            // also set for NO_CONTACT, unusable (mu = 0) after a bounding-box rejection
   double scaleAtMidway = 0.0;    // t = H_i(X0) = H_j(X0)
   Vec3 normal;                   // unit, out of i towards j (LIGGGHTS sidata.en is -normal)
   Vec3 surfacePointI, surfacePointJ, contactPoint;
@@ -211,6 +214,29 @@ class MidwaySystem {
     return std::isfinite(dmu) && isFinite(dX);
   }
 
+  // Cold start refined for tilted, elongated pairs, where the midway point lies far off the centre
+  // line: the scaled particles touch at X0 = c_i + t s_i(n) = c_j + t s_j(-n), with s the support
+  // points of the common normal n. Each refinement takes n from the gradients at the current point,
+  // t by least squares, and X as the mean of the two support points (no Hessians, no linear solve).
+  Vec3 refinedColdStart(int refinements) const {
+    Vec3 X = centreLine_;
+    const Vec3 d = pj_.centre - pi_.centre;
+    for (int k = 0; k < refinements; ++k) {
+      const Vec3 g = shapeI(X, false).gradient - shapeJ(X, false).gradient;
+      const double len = norm(g);
+      if (!(len > 0.0)) break;
+      const Vec3 n = (1.0 / len) * g;
+      const Vec3 si = pi_.rotation * supportPointBody(si_, transposeTimes(pi_.rotation, n));
+      const Vec3 sj = pj_.rotation * supportPointBody(sj_, transposeTimes(pj_.rotation, -n));
+      const Vec3 w = si - sj;
+      const double t = dot(d, w) / dot(w, w);
+      const Vec3 next = 0.5 * (pi_.centre + pj_.centre + t * (si + sj));
+      if (!(t > 0.0) || !isFinite(next)) break;
+      X = next;
+    }
+    return X;
+  }
+
   // mu that best balances the two gradients at X (exact when they are antiparallel).
   double balancingMu(const Vec3& X) const {
     return std::sqrt(norm(shapeI(X, false).gradient) / norm(shapeJ(X, false).gradient));
@@ -357,9 +383,70 @@ inline bool bisectWeightedGauges(const MidwaySystem& sys, const SolverSettings& 
   return it.residualNorm <= settings.roundingFloorResidual;
 }
 
+// Two spheres in closed form: the midway point divides the centre line in the ratio of the radii.
+inline PairContact sphereSphereContact(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj,
+                                       const SolverSettings& settings) {
+  PairContact r;
+  const Vec3 d = pj.centre - pi.centre;
+  const double distance = norm(d), sumRadii = si.a + sj.a;
+  if (!(distance > 1e-12 * sumRadii)) return r;  // FAILED: coincident centres
+  r.normal = (1.0 / distance) * d;
+  r.midway.offsetFromCentreI = (si.a / sumRadii) * d;
+  r.midway.mu = std::sqrt(sj.a / si.a);  // grad G_i = n / a_i, grad G_j = -n / a_j
+  r.scaleAtMidway = distance / sumRadii;
+  if (!(distance < sumRadii)) {
+    r.status = ContactStatus::NO_CONTACT;
+    return r;
+  }
+  r.surfacePointI = pi.centre + si.a * r.normal;
+  r.surfacePointJ = pj.centre - sj.a * r.normal;
+  r.contactPoint = 0.5 * (r.surfacePointI + r.surfacePointJ);
+  r.overlap = sumRadii - distance;
+  r.curvatureI = 1.0 / si.a;
+  r.curvatureJ = 1.0 / sj.a;
+  r.radiusI = cappedRadius(r.curvatureI, settings.curvatureCapFactor * si.a);
+  r.radiusJ = cappedRadius(r.curvatureJ, settings.curvatureCapFactor * sj.a);
+  r.effectiveRadius = effectiveRadius(r.radiusI, r.radiusJ);
+  r.status = ContactStatus::CONTACT;
+  return r;
+}
+
+}  // namespace detail
+
+// A warm start the next step can use (NO_CONTACT results carry one too, bounding-box rejections not).
 inline bool isUsable(const MidwayPoint& p) {
   return isFinite(p.offsetFromCentreI) && std::isfinite(p.mu) && p.mu > 0.0;
 }
+
+// Separating-axis test of the boxes |x| <= a, |y| <= b, |z| <= c that contain the particles (15 axes,
+// Gottschalk et al. 1996). False only if the particles certainly do not touch: the cheap pre-screen
+// for pairs whose bounding spheres overlap, which for elongated particles are most of them.
+inline bool boundingBoxesOverlap(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj) {
+  const double A[3] = {si.a, si.b, si.c}, B[3] = {sj.a, sj.b, sj.c};
+  const Mat3 R = transpose(pi.rotation) * pj.rotation;  // j's axes in i's frame
+  const Vec3 t = transposeTimes(pi.rotation, pj.centre - pi.centre);
+  const double slack = 1e-12 * (A[0] + A[1] + A[2] + B[0] + B[1] + B[2]);
+  double absR[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int l = 0; l < 3; ++l) absR[k][l] = std::fabs(R.m[k][l]) + 1e-12;  // parallel edges: no zero axis
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(t[k]) > A[k] + B[0] * absR[k][0] + B[1] * absR[k][1] + B[2] * absR[k][2] + slack) return false;
+    const double tk = t[0] * R.m[0][k] + t[1] * R.m[1][k] + t[2] * R.m[2][k];
+    if (std::fabs(tk) > B[k] + A[0] * absR[0][k] + A[1] * absR[1][k] + A[2] * absR[2][k] + slack) return false;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    for (int l = 0; l < 3; ++l) {
+      const int l1 = (l + 1) % 3, l2 = (l + 2) % 3;
+      const double ra = A[k1] * absR[k2][l] + A[k2] * absR[k1][l];
+      const double rb = B[l1] * absR[k][l2] + B[l2] * absR[k][l1];
+      if (std::fabs(t[k2] * R.m[k1][l] - t[k1] * R.m[k2][l]) > ra + rb + slack) return false;
+    }
+  }
+  return true;
+}
+
+namespace detail {
 
 // Surface points, overlap and curvature radii from a converged midway point.
 inline PairContact pairContactAt(const MidwaySystem& sys, const MidwayIterate& it, const Shape& si, const Pose& pi,
@@ -393,13 +480,27 @@ inline PairContact pairContactAt(const MidwaySystem& sys, const MidwayIterate& i
 }  // namespace detail
 
 // ---------------------------------------------------------------- pair contact
-// Midway point (eqs. 2-3) by Newton from the warm start (if given and usable) or the centre-line point;
+// Two spheres: closed form. Otherwise, after the bounding-box pre-screen, the midway point (eqs. 2-3)
+// by line-searched Newton from the warm start (if given and usable) or the refined centre-line point;
 // on failure line-searched Newton from the centre-line point, then bisection on the gauge weight.
 // In contact iff G_i(X0) < 0 and G_j(X0) < 0. FAILED (counted) if all of it fails or centres coincide.
 inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj,
                                     const MidwayPoint* warmStart, const SolverSettings& settings, Diagnostics& diag) {
+  if (si.path == ShapePath::SPHERE && sj.path == ShapePath::SPHERE) {
+    ++diag.closedFormSolves;
+    PairContact r = detail::sphereSphereContact(si, pi, sj, pj, settings);
+    if (r.status == ContactStatus::FAILED) ++diag.failures;
+    return r;
+  }
+  if (!boundingBoxesOverlap(si, pi, sj, pj)) {
+    ++diag.prescreened;
+    PairContact r;
+    r.status = ContactStatus::NO_CONTACT;
+    r.midway.mu = 0.0;  // no warm start: the pair may be far apart
+    return r;
+  }
   const detail::MidwaySystem sys(si, pi, sj, pj);
-  const bool warm = warmStart != nullptr && detail::isUsable(*warmStart);
+  const bool warm = warmStart != nullptr && isUsable(*warmStart);
   ++(warm ? diag.warmSolves : diag.coldSolves);
   int iterations = 0;
   auto finish = [&](PairContact r) {
@@ -411,9 +512,14 @@ inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape
 
   if (!sys.hasCentreLinePoint()) return finish(PairContact{});
   auto coldIterate = [&] { return sys.evaluate(sys.centreLinePoint(), sys.balancingMu(sys.centreLinePoint())); };
+  auto firstIterate = [&] {
+    if (warm) return sys.evaluate(pi.centre + warmStart->offsetFromCentreI, warmStart->mu);
+    const Vec3 X = sys.refinedColdStart(settings.coldStartRefinements);
+    return sys.evaluate(X, sys.balancingMu(X));
+  };
 
-  detail::MidwayIterate it = warm ? sys.evaluate(pi.centre + warmStart->offsetFromCentreI, warmStart->mu) : coldIterate();
-  bool converged = it.finite && detail::runNewton(sys, it, settings.maxNewtonIterations, false, settings, iterations);
+  detail::MidwayIterate it = firstIterate();
+  bool converged = it.finite && detail::runNewton(sys, it, settings.maxNewtonIterations, true, settings, iterations);
   if (!converged) {
     ++diag.dampedFallbacks;
     it = coldIterate();

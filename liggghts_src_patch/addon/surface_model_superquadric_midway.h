@@ -16,6 +16,10 @@
                     i.e. what stock `hertz` uses with stock `surface
                     superquadric` and curvatureLimitFactor 0), vn, vtr1-3,
                     wr1-3, cri, crj (stock surfacesIntersectNonSpherical)
+     writes (pair, not touching): contact_flags = 0 and the other models'
+                    history values = 0 (what surfacesClose does for spheres)
+     per particle:  shape, pose and solver counts in sqmidway::ParticleCache
+                    (atom_style superquadric/midway's, else its own)
      history: sqmidway_warm (flag, offset x/y/z, mu): the midway point of
               the previous step, relative to the centre of the particle
               with the lower tag, so both ranks and both orders of a pair
@@ -44,11 +48,16 @@ SURFACE_MODEL(SURFACE_SUPERQUADRIC_MIDWAY,superquadric/midway,6)
 
 #include "contact_models.h"
 #include "atom.h"
+#include "atom_vec_superquadric_midway.h"
 #include "comm.h"
 #include "error.h"
 #include "math_extra_liggghts_nonspherical.h"
+#include "pair_gran.h"
 #include "superquadric_midway_kernels.h"
+#include "superquadric_midway_particle_cache.h"
+#include "update.h"
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -63,29 +72,25 @@ namespace ContactModels
     int warm_offset;
     int reff_offset;
     int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
+    int history_end;    // pair history values [radius_offset + 2, history_end) belong to the other models
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
     bool warned_failure;
-    // Shape depends only on (a, b, c, n1, n2): the cache entry is reused when they match.
-    struct CachedShape { double key[5]; sqmidway::Shape shape; };
-    std::vector<CachedShape> shapes;
+    sqmidway::ParticleCache own_cache;  // used with stock atom_style superquadric
+    sqmidway::ParticleCache * cache;    // atom_style superquadric/midway's, or own_cache
 
     const sqmidway::Shape & shapeOf(int k)
     {
-      if (k >= static_cast<int>(shapes.size())) shapes.resize(k + 64, CachedShape{{-1, -1, -1, -1, -1}, {}});
-      CachedShape & c = shapes[k];
-      const double * s = atom->shape[k], * n = atom->blockiness[k];
-      if (c.key[0] != s[0] || c.key[1] != s[1] || c.key[2] != s[2] || c.key[3] != n[0] || c.key[4] != n[1]) {
-        const std::string bad = sqmidway::validateShape(s[0], s[1], s[2], n[0], n[1]);
-        if (!bad.empty()) error->one(FLERR, ("surface superquadric/midway: " + bad).c_str());
-        c = CachedShape{{s[0], s[1], s[2], n[0], n[1]}, sqmidway::makeShape(s[0], s[1], s[2], n[0], n[1])};
-      }
-      return c.shape;
+      std::string bad;
+      const sqmidway::Shape & shape = cache->shape(k, atom->shape[k], atom->blockiness[k], bad);
+      if (!bad.empty()) error->one(FLERR, ("surface superquadric/midway: " + bad).c_str());
+      return shape;
     }
-    sqmidway::Pose poseOf(int k) const
+    sqmidway::Pose poseOf(int k) { return cache->pose(k, atom->x[k], atom->quaternion[k]); }
+    void recordSolve(int k, int iterations, std::uint64_t fallbacksBefore, bool failed)
     {
-      const double * x = atom->x[k], * q = atom->quaternion[k];
-      return sqmidway::makePose(sqmidway::Vec3{x[0], x[1], x[2]}, q[0], q[1], q[2], q[3]);
+      const std::uint64_t fallbacks = diag.dampedFallbacks + diag.robustFallbacks - fallbacksBefore;
+      cache->record(k, update->ntimestep, iterations, static_cast<int>(fallbacks), failed);
     }
     static void put(const sqmidway::Vec3 & v, double * out) { out[0] = v.x; out[1] = v.y; out[2] = v.z; }
     void countFailure(const char * where)
@@ -101,10 +106,13 @@ namespace ContactModels
 
   public:
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
-        SurfaceModelBase(lmp, hsetup, cmb), warned_failure(false), curvatureCapFactor(10.0)
+        SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), warned_failure(false), cache(&own_cache),
+        curvatureCapFactor(10.0)
     {
       if (!atom->superquadric_flag)
-        error->one(FLERR, "surface superquadric/midway needs atom_style superquadric");
+        error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
+      if (AtomVecSuperquadricMidway * avec = dynamic_cast<AtomVecSuperquadricMidway *>(atom->avec))
+        cache = &avec->particleCache();
       warm_offset = hsetup->add_history_value("sqmidway_warm", "0");
       hsetup->add_history_value("sqmidway_wx", "0");
       hsetup->add_history_value("sqmidway_wy", "0");
@@ -119,9 +127,11 @@ namespace ContactModels
 
     ~SurfaceModel()
     {
-      if (comm->me == 0 && screen && (diag.coldSolves + diag.warmSolves) > 0)
-        fprintf(screen, "surface superquadric/midway (rank 0): %llu cold solves (mean %.2f Newton iterations), "
+      if (comm->me == 0 && screen && (diag.coldSolves + diag.warmSolves + diag.closedFormSolves) > 0)
+        fprintf(screen, "surface superquadric/midway (rank 0): %llu closed-form sphere solves, %llu bounding-box "
+                "rejections, %llu cold solves (mean %.2f Newton iterations), "
                 "%llu warm solves (mean %.2f), %llu line-searched and %llu bisection fallbacks, %llu failures\n",
+                (unsigned long long)diag.closedFormSolves, (unsigned long long)diag.prescreened,
                 (unsigned long long)diag.coldSolves, diag.meanColdIterations(),
                 (unsigned long long)diag.warmSolves, diag.meanWarmIterations(),
                 (unsigned long long)diag.dampedFallbacks, (unsigned long long)diag.robustFallbacks,
@@ -133,8 +143,10 @@ namespace ContactModels
       settings.registerDoubleSetting("curvatureCapFactor", curvatureCapFactor, 10.0);
     }
 
-    inline void postSettings(IContactHistorySetup *, ContactModelBase *)
+    inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase *)
     {
+      // All models have registered their history by now (constructors run before postSettings).
+      if (PairGran * pair = dynamic_cast<PairGran *>(hsetup)) history_end = pair->dnum_pair();
       const std::string bad = sqmidway::validateCurvatureCapFactor(curvatureCapFactor);
       if (!bad.empty()) error->all(FLERR, ("surface superquadric/midway: curvatureCapFactor: " + bad).c_str());
       solver.curvatureCapFactor = curvatureCapFactor;
@@ -149,6 +161,7 @@ namespace ContactModels
       double * const hist = sidata.contact_history;
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
+      cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
       const sqmidway::Pose poseA = poseOf(a), poseB = poseOf(b);
 
       sqmidway::MidwayPoint warm;
@@ -157,20 +170,26 @@ namespace ContactModels
         warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
         warm.mu = hist[warm_offset + WARM_MU];
       }
+      const std::uint64_t fallbacksBefore = diag.dampedFallbacks + diag.robustFallbacks;
       const sqmidway::PairContact c =
           sqmidway::solvePairContact(shapeOf(a), poseA, shapeOf(b), poseB, haveWarm ? &warm : nullptr, solver, diag);
+      const bool failed = c.status == sqmidway::ContactStatus::FAILED;
+      recordSolve(sidata.i, c.iterations, fallbacksBefore, failed);
+      if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, fallbacksBefore, failed);
 
-      if (c.status == sqmidway::ContactStatus::FAILED) {
-        if (hist) hist[warm_offset + WARM_FLAG] = 0.0;  // next step starts cold
-        countFailure("pair");
+      if (failed) countFailure("pair");
+      if (hist) {
+        const bool usable = !failed && sqmidway::isUsable(c.midway);
+        hist[warm_offset + WARM_FLAG] = usable ? 1.0 : 0.0;  // otherwise the next step starts cold
+        if (usable) {
+          put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
+          hist[warm_offset + WARM_MU] = c.midway.mu;
+        }
+      }
+      if (c.status != sqmidway::ContactStatus::CONTACT) {
+        separated(sidata);
         return false;
       }
-      if (hist) {
-        hist[warm_offset + WARM_FLAG] = 1.0;
-        put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
-        hist[warm_offset + WARM_MU] = c.midway.mu;
-      }
-      if (c.status != sqmidway::ContactStatus::CONTACT) return false;
 
       // c.normal points out of a into b; sidata.en points from j into i.
       const double sign = iFirst ? -1.0 : 1.0;
@@ -200,6 +219,18 @@ namespace ContactModels
     inline void tally_pw(double, int, int, int) {}
 
   private:
+    // A pair that does not touch: what surfacesClose does for spheres, which LIGGGHTS never calls for
+    // superquadrics. The other models' history (e.g. the tangential spring) restarts from zero, and
+    // the contact flag is cleared so that the pair's history is dropped at the next neighbour-list
+    // build. Stock surface superquadric does neither: a stale tangential spring returns when a pair
+    // touches again.
+    void separated(SurfacesIntersectData & sidata)
+    {
+      if (sidata.contact_history)
+        for (int k = radius_offset + 2; k < history_end; ++k) sidata.contact_history[k] = 0.0;
+      if (sidata.contact_flags) *sidata.contact_flags = 0;
+    }
+
     // fix wall/gran found the contact; re-solve it against the plane it reports. sidata.en is the
     // plane normal into the particle side. A point of the plane: for a primitive wall the foot of the
     // centre (x_i - sidata.delta), for a mesh the face/edge point resolveTriSuperquadricContact wrote.
@@ -211,7 +242,9 @@ namespace ContactModels
       sqmidway::Vec3 p{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]};
       if (!sidata.mesh)
         p = sqmidway::Vec3{atom->x[i][0] - sidata.delta[0], atom->x[i][1] - sidata.delta[1], atom->x[i][2] - sidata.delta[2]};
+      cache->reserve(atom->nmax);
       const sqmidway::WallContact w = sqmidway::contactWithPlane(shapeOf(i), poseOf(i), p, m, solver);
+      recordSolve(i, 0, diag.dampedFallbacks + diag.robustFallbacks, w.status == sqmidway::ContactStatus::FAILED);
       sidata.reff = sidata.radi;
       if (w.status == sqmidway::ContactStatus::CONTACT) {
         sidata.deltan = w.overlap;

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 using namespace sqtest;
 
@@ -176,11 +178,95 @@ TEST(Midway, WarmStartReproducesColdResultInFewerIterations) {
     const PairContact warm = solve(si, pi, sj, pj, &diag, &previous.midway);
     const PairContact cold = solve(si, pi, sj, pj, &diag);
     ASSERT_EQ(warm.status, ContactStatus::CONTACT);
-    EXPECT_NEAR(warm.overlap, cold.overlap, 1e-13);
+    EXPECT_NEAR(warm.overlap, cold.overlap, 1e-11);  // both converge to residualTolerance (1e-10)
     EXPECT_LE(warm.iterations, cold.iterations);
     previous = warm;
   }
   EXPECT_LT(diag.meanWarmIterations(), diag.meanColdIterations());
   EXPECT_LE(diag.meanWarmIterations(), 3.0);
   EXPECT_EQ(diag.failures, 0u);
+}
+
+TEST(BoundingBox, SeparatingAxisCasesAreExact) {
+  const Shape box = makeShape(1.0, 0.5, 0.25, 6, 6);
+  // Face axes: along x the boxes touch at a gap of exactly 0 and separate beyond it.
+  EXPECT_TRUE(boundingBoxesOverlap(box, unrotated({0, 0, 0}), box, unrotated({1.999, 0, 0})));
+  EXPECT_FALSE(boundingBoxesOverlap(box, unrotated({0, 0, 0}), box, unrotated({2.001, 0, 0})));
+  // Random poses, including edge-edge cases that only a cross-product axis separates.
+  const Pose pi = unrotated({0, 0, 0});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int separated = 0, overlapping = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Pose pj = poseFromAxisAngle({1.6 * u(rng), 1.0 * u(rng), 0.8 * u(rng)}, {u(rng), u(rng), u(rng)}, 3 * u(rng));
+    // Independent reference: boxes are disjoint iff some axis from the 15 candidates separates their
+    // vertex sets; projecting all 8 + 8 vertices needs no closed-form radii.
+    auto vertices = [](const Shape& s, const Pose& p) {
+      std::vector<Vec3> v;
+      for (int sx : {-1, 1})
+        for (int sy : {-1, 1})
+          for (int sz : {-1, 1}) v.push_back(toWorld(p, {sx * s.a, sy * s.b, sz * s.c}));
+      return v;
+    };
+    const std::vector<Vec3> vi = vertices(box, pi), vj = vertices(box, pj);
+    std::vector<Vec3> axes;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3 ea{pi.rotation.m[0][a], pi.rotation.m[1][a], pi.rotation.m[2][a]};
+      const Vec3 eb{pj.rotation.m[0][a], pj.rotation.m[1][a], pj.rotation.m[2][a]};
+      axes.push_back(ea);
+      axes.push_back(eb);
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const Vec3 c = cross(axes[2 * a], axes[2 * b + 1]);
+        if (norm(c) > 1e-9) axes.push_back(c);
+      }
+    bool disjoint = false;
+    for (const Vec3& axis : axes) {
+      double loI = 1e300, hiI = -1e300, loJ = 1e300, hiJ = -1e300;
+      for (const Vec3& v : vi) { loI = std::min(loI, dot(v, axis)); hiI = std::max(hiI, dot(v, axis)); }
+      for (const Vec3& v : vj) { loJ = std::min(loJ, dot(v, axis)); hiJ = std::max(hiJ, dot(v, axis)); }
+      if (hiI < loJ || hiJ < loI) disjoint = true;
+    }
+    EXPECT_EQ(boundingBoxesOverlap(box, pi, box, pj), !disjoint) << "pair " << k;
+    (disjoint ? separated : overlapping) += 1;
+  }
+  EXPECT_GT(separated, 200);
+  EXPECT_GT(overlapping, 200);
+}
+
+TEST(BoundingBox, PreScreenNeverRejectsATouchingPair) {
+  // Pairs placed in contact by construction (support points overlapping by a small depth), the
+  // regime where the pre-screen must not cut: all are found in contact.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), blockiness(2.0, 8.0);
+  Diagnostics diag;
+  for (int k = 0; k < 500; ++k) {
+    const Shape si = makeShape(0.5, 0.4, 1.5, blockiness(rng), blockiness(rng));
+    const Shape sj = makeShape(0.3, 0.9, 0.6, blockiness(rng), blockiness(rng));
+    const Pose pi = poseFromAxisAngle({0, 0, 0}, {u(rng), u(rng), u(rng)}, 3 * u(rng));
+    Pose pj = poseFromAxisAngle({0, 0, 0}, {u(rng), u(rng), u(rng)}, 3 * u(rng));
+    const Vec3 dir{u(rng), u(rng), u(rng)};
+    const Vec3 d = (1.0 / norm(dir)) * dir;
+    const Vec3 supportI = toWorld(pi, supportPointBody(si, transposeTimes(pi.rotation, d)));
+    const Vec3 supportJ = toWorld(pj, supportPointBody(sj, transposeTimes(pj.rotation, -d)));
+    pj.centre = supportI - supportJ - 1e-4 * d;  // j's extreme point 1e-4 inside i's along d
+    EXPECT_TRUE(boundingBoxesOverlap(si, pi, sj, pj));
+    EXPECT_EQ(solve(si, pi, sj, pj, &diag).status, ContactStatus::CONTACT);
+  }
+  EXPECT_EQ(diag.prescreened, 0u);
+}
+
+TEST(SphereSphere, ClosedFormNeedsNoIterationAndMatchesTheGeneralPath) {
+  const Shape si = makeShape(0.7, 0.7, 0.7, 2, 2), sj = makeShape(0.3, 0.3, 0.3, 2, 2);
+  const Pose pi = unrotated({0.1, 0.2, 0.3}), pj = unrotated({0.1 + 0.6, 0.2 + 0.5, 0.3 - 0.2});
+  Diagnostics diag;
+  const PairContact exact = solve(si, pi, sj, pj, &diag);
+  const PairContact newton = solve(withPath(si, ShapePath::GENERAL), pi, withPath(sj, ShapePath::GENERAL), pj);
+  ASSERT_EQ(exact.status, ContactStatus::CONTACT);
+  EXPECT_EQ(exact.iterations, 0);
+  EXPECT_EQ(diag.closedFormSolves, 1u);
+  EXPECT_NEAR(norm(exact.midway.offsetFromCentreI - newton.midway.offsetFromCentreI), 0.0, 1e-12);
+  EXPECT_NEAR(exact.midway.mu, newton.midway.mu, 1e-12);
+  EXPECT_NEAR(exact.overlap, newton.overlap, 1e-13);
 }

@@ -100,7 +100,7 @@ TEST(Robustness, EachFallbackStageAloneGivesTheSameContact) {
   EXPECT_EQ(d2.robustFallbacks, 1u);
   for (const PairContact& r : {r1, r2}) {
     ASSERT_EQ(r.status, ContactStatus::CONTACT);
-    EXPECT_NEAR(r.overlap, ref.overlap, 1e-12);
+    EXPECT_NEAR(r.overlap, ref.overlap, 1e-11);  // each stage stops at residualTolerance (1e-10)
     EXPECT_NEAR(norm(r.normal - ref.normal), 0.0, 1e-10);
   }
   // Bisection without its polishing Newton still lands on the midway point.

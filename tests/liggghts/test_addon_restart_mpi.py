@@ -63,7 +63,7 @@ def restart_runs(liggghts, tmp_path, tag, np_second=1, **variables):
     assert "Resetting per-atom state of Fix contacthistory" in second.stdout, "the contact history is read back"
     if "superquadric/midway" in variables.get("contact_model", ADDON):
         # the midway warm start came back too: the second invocation never solves the pair cold
-        assert "(rank 0): 0 cold solves" in second.stdout, solver_summary(second)
+        assert " rejections, 0 cold solves" in second.stdout, solver_summary(second)
     liggghts(RESTART_DECK, stage=3, final=tmp_path / f"{tag}_S.dump", **common)
     return tuple(read_dump(tmp_path / f"{tag}_{k}.dump") for k in ("A", "B", "S", "B1"))
 

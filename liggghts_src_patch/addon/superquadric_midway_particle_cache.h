@@ -1,0 +1,112 @@
+// Per-particle data of the superquadric midway add-on, indexed like LIGGGHTS's atom arrays (local and
+// ghost atoms): the Shape with its evaluation path, the Pose, and the solver counts of the current
+// step. Header-only C++17, no LIGGGHTS includes; atom_style superquadric/midway owns one, and
+// surface superquadric/midway keeps its own when the stock atom style is used.
+//
+// Entries are validated, not invalidated: a Shape is rebuilt when (a, b, c, n1, n2) differ from the
+// ones it was built from, a Pose when the centre or the quaternion differs. So the cache stays correct
+// whatever moves, sorts or migrates atoms, and a particle seen by several contacts in a step builds
+// its rotation matrix once.
+#ifndef SUPERQUADRIC_MIDWAY_PARTICLE_CACHE_H
+#define SUPERQUADRIC_MIDWAY_PARTICLE_CACHE_H
+
+#include "superquadric_midway_shape.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sqmidway {
+
+// Contact solves of one particle during one step (pair and wall contacts it took part in).
+struct SolverCounts {
+  double solves = 0.0;            // narrow-phase solves (including pre-screened and closed-form ones)
+  double newtonIterations = 0.0;  // summed over its solves
+  double maxIterations = 0.0;     // of its worst solve
+  double fallbacks = 0.0;         // line-searched restarts and bisections
+  double failures = 0.0;          // FAILED solves (no force)
+};
+
+class ParticleCache {
+ public:
+  void reserve(int n) {
+    if (n > static_cast<int>(entries_.size())) entries_.resize(static_cast<std::size_t>(n));
+  }
+  // Atom j takes over atom i's slot (LIGGGHTS AtomVec::copy).
+  void copy(int i, int j) {
+    reserve(std::max(i, j) + 1);
+    entries_[j] = entries_[i];
+  }
+  std::size_t memoryBytes() const { return entries_.capacity() * sizeof(Entry); }
+
+  // Shape of particle k; `error` receives validateShape's message (and the shape is not cached) if
+  // the parameters are unusable.
+  const Shape& shape(int k, const double axes[3], const double blockiness[2], std::string& error) {
+    reserve(k + 1);
+    Entry& e = entries_[k];
+    const double key[5] = {axes[0], axes[1], axes[2], blockiness[0], blockiness[1]};
+    if (!e.shapeValid || !equal(e.shapeKey, key, 5)) {
+      error = validateShape(key[0], key[1], key[2], key[3], key[4]);
+      e.shapeValid = error.empty();
+      if (!e.shapeValid) return e.shape;
+      std::copy(key, key + 5, e.shapeKey);
+      e.shape = makeShape(key[0], key[1], key[2], key[3], key[4]);
+    }
+    return e.shape;
+  }
+
+  // Pose of particle k at centre x and quaternion q (w, x, y, z).
+  const Pose& pose(int k, const double x[3], const double q[4]) {
+    reserve(k + 1);
+    Entry& e = entries_[k];
+    const double key[7] = {x[0], x[1], x[2], q[0], q[1], q[2], q[3]};
+    if (!e.poseValid || !equal(e.poseKey, key, 7)) {
+      std::copy(key, key + 7, e.poseKey);
+      e.pose = makePose(Vec3{x[0], x[1], x[2]}, q[0], q[1], q[2], q[3]);
+      e.poseValid = true;
+    }
+    return e.pose;
+  }
+
+  // Adds one solve of particle k in step `step`; the counts restart with each new step.
+  void record(int k, std::int64_t step, int iterations, int fallbacks, bool failed) {
+    reserve(k + 1);
+    Entry& e = entries_[k];
+    if (e.countsStep != step) {
+      e.counts = SolverCounts{};
+      e.countsStep = step;
+    }
+    e.counts.solves += 1.0;
+    e.counts.newtonIterations += iterations;
+    e.counts.maxIterations = std::max(e.counts.maxIterations, static_cast<double>(iterations));
+    e.counts.fallbacks += fallbacks;
+    e.counts.failures += failed ? 1.0 : 0.0;
+  }
+  // Counts of particle k in step `step` (zero if it had no contact solve then).
+  SolverCounts counts(int k, std::int64_t step) const {
+    if (k >= static_cast<int>(entries_.size()) || entries_[k].countsStep != step) return SolverCounts{};
+    return entries_[k].counts;
+  }
+
+ private:
+  struct Entry {
+    double shapeKey[5] = {0, 0, 0, 0, 0};
+    double poseKey[7] = {0, 0, 0, 0, 0, 0, 0};
+    bool shapeValid = false, poseValid = false;
+    Shape shape;
+    Pose pose;
+    std::int64_t countsStep = -1;
+    SolverCounts counts;
+  };
+  static bool equal(const double* a, const double* b, int n) {
+    for (int k = 0; k < n; ++k)
+      if (a[k] != b[k]) return false;
+    return true;
+  }
+  std::vector<Entry> entries_;
+};
+
+}  // namespace sqmidway
+
+#endif  // SUPERQUADRIC_MIDWAY_PARTICLE_CACHE_H
