@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study test test-cpp smoke clean distclean
+.PHONY: all deps liggghts demo study test test-cpp smoke bench-build bench-contact bench-stability clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -57,6 +57,21 @@ demo: liggghts
 SCALE ?= demo
 study: liggghts
 	$(PYTHON) mk/study.py run --scale $(SCALE) --np $(NP)
+
+# Contact-level benchmarks of the add-on kernels against stock's calc_contact_point (docs/bench/README.md).
+# build/bench/contact_bench compiles stock's solver from the unpacked LIGGGHTS tree, never from git.
+#   make bench-contact     error against cost  -> docs/bench/contact_pareto.{csv,png}
+#   make bench-stability   stability map       -> docs/bench/stability_map.csv, stability_*.png
+# BENCH_ARGS=--quick runs a smoke-test size; other arguments: python tests/bench/<script>.py --help.
+BENCH_ARGS ?=
+bench-build: deps $(BUILD)/.fetched
+	@$(MAKE) --no-print-directory -f tests/bench/bench.mk SRC_DIR=$(LIGGGHTS_ROOT)/src OUT_DIR=$(BUILD)/bench
+
+bench-contact: bench-build
+	$(PYTHON) tests/bench/contact_pareto.py $(BENCH_ARGS)
+
+bench-stability: bench-build
+	$(PYTHON) tests/bench/stability_map.py $(BENCH_ARGS)
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts
