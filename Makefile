@@ -64,7 +64,8 @@ study: liggghts
 #   make bench-stability   stability map       -> docs/bench/stability_map.csv, stability_*.png
 # BENCH_ARGS=--quick runs a smoke-test size; other arguments: python tests/bench/<script>.py --help.
 BENCH_ARGS ?=
-bench-build: deps $(BUILD)/.fetched
+# (no `deps` prerequisite: it only needs mpicxx and the venv, which `make deps` installs once)
+bench-build: $(BUILD)/.fetched
 	@$(MAKE) --no-print-directory -f tests/bench/bench.mk SRC_DIR=$(LIGGGHTS_ROOT)/src OUT_DIR=$(BUILD)/bench
 
 bench-contact: bench-build

@@ -187,7 +187,7 @@ std::vector<Pair> paretoPairs(int count, unsigned long seed) {
 std::vector<Pair> stabilityPairs(int repeats, unsigned long seed) {
   const double sigmas[] = {0.1, 0.2, 0.33, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0};
   const double blockiness[] = {2, 3, 4, 5, 6, 7, 8, 9, 10};
-  const double overlaps[] = {0.001, 0.01, 0.05, 0.1, 0.2};
+  const double overlaps[] = {0.0001, 0.001, 0.01, 0.05, 0.1, 0.2};
   const double rotations[] = {0.001, 0.01, 0.1, 0.3, 1.0};
   Rng rng(seed);
   std::vector<Pair> pairs;

@@ -5,7 +5,7 @@
 Runs build/bench/contact_bench pareto (sigma 0.25-4, n 2-8, random orientations, overlaps 0.01-10 % of
 the smallest semi-axis, cold and warm starts, every tolerance / iteration-cap setting), computes the
 independent reference (tests/python/superquadric_reference.py) for every pair, and writes
-DIR/contact_pareto.csv (one row per method, start and setting) and DIR/contact_pareto.png (error
+DIR/contact_pareto.csv (one row per pair subset, method, start and setting) and DIR/contact_pareto.png (error
 against ns per contact). Prints the summary of the default settings. DIR defaults to docs/bench.
 """
 import argparse
@@ -20,9 +20,22 @@ import pandas as pd  # noqa: E402
 
 from bench_common import DOCS, REPO, reference_for, run_benchmark, with_errors  # noqa: E402
 
+# Stock evaluates a blockiness within 1e-2 of an integer as that integer (Superquadric::set: isInteger,
+# isEllipsoid), i.e. a slightly different shape. Pairs with such an n are reported apart, so that the
+# solvers are compared on the same shapes.
+STOCK_ROUNDING_BAND = 1e-2
 ERRORS = {"overlap_error": "overlap, relative", "normal_error": "normal angle [rad]",
           "contact_point_error": "contact point / L"}
-GROUP = ["method", "start", "setting"]
+GROUP = ["subset", "method", "start", "setting"]
+CAPPED_BELOW = 25  # settings with a smaller iteration cap are the cap sweep, not the tolerance sweep
+SOLVER_SUBSET = "n_not_rounded_by_stock"
+
+
+def with_subsets(df):
+    """df twice: subset "all", and subset SOLVER_SUBSET without the pairs whose n stock rounds."""
+    distance = np.abs(df["n"] - np.round(df["n"]))
+    rounded = (distance > 0) & (distance < STOCK_ROUNDING_BAND)
+    return pd.concat([df.assign(subset="all"), df[~rounded].assign(subset=SOLVER_SUBSET)], ignore_index=True)
 
 
 def aggregate(df):
@@ -43,6 +56,7 @@ def aggregate(df):
 
 
 def plot(summary, path):
+    summary = summary[summary.subset == SOLVER_SUBSET]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.5), sharex=True)
     styles = {("addon", "cold"): ("tab:blue", "o", "add-on, new contact (cold)"),
               ("addon", "warm"): ("tab:blue", "s", "add-on, persistent (warm)"),
@@ -50,14 +64,19 @@ def plot(summary, path):
               ("stock", "warm"): ("tab:red", "s", "stock, persistent (previous point)")}
     floor = 1e-17  # exact zeros on a log axis
     for (method, start), (colour, marker, label) in styles.items():
-        sub = summary[(summary.method == method) & (summary.start == start)].sort_values("ns_mean")
+        sub = summary[(summary.method == method) & (summary.start == start)]
+        # The tolerance sweep is drawn as a line (loose to tight); capped iteration counts as crosses.
+        capped = sub["iteration_cap"] < CAPPED_BELOW
+        sweep = sub[~capped].sort_values(["tolerance", "stagnation"], ascending=False)
         fill = "full" if start == "cold" else "none"
         for row, stat in enumerate(("median", "max")):
             for col, column in enumerate(ERRORS):
                 ax = axes[row, col]
-                y = np.maximum(sub[f"{column}_{stat}"], floor)
-                ax.plot(sub["ns_mean"], y, marker=marker, color=colour, fillstyle=fill, ls="-" if start == "cold" else "--",
-                        lw=0.8, label=label if row == 0 and col == 0 else None)
+                ax.plot(sweep["ns_mean"], np.maximum(sweep[f"{column}_{stat}"], floor), marker=marker, color=colour,
+                        fillstyle=fill, ls="-" if start == "cold" else "--", lw=0.8,
+                        label=label if row == 0 and col == 0 else None)
+                ax.plot(sub[capped]["ns_mean"], np.maximum(sub[capped][f"{column}_{stat}"], floor), marker="x",
+                        color=colour, ls="none", label=f"{label}, iteration cap" if row == 0 and col == 0 and capped.any() else None)
                 default = sub[sub.default_setting == 1]
                 ax.plot(default["ns_mean"], np.maximum(default[f"{column}_{stat}"], floor), marker="*", ms=14,
                         color=colour, ls="none", mec="k")
@@ -75,18 +94,29 @@ def plot(summary, path):
             ax.set_title(f"{stat} error: {title}", fontsize=10)
             if row == 1:
                 ax.set_xlabel("mean cost per contact [ns]")
-    axes[0, 0].legend(fontsize=7, loc="lower left")
-    fig.suptitle(f"Contact geometry error against cost, {int(summary['pairs'].max())} pairs "
-                 "(σ 0.25–4, n 2–8, overlaps 0.01–10 % of the smallest semi-axis); ★ default setting; "
-                 "missing contacts count as error 1 (π for the normal)", fontsize=10)
-    fig.tight_layout()
+    fig.legend(loc="lower center", ncol=3, fontsize=8)
+    fig.suptitle(f"Contact geometry error against cost, {int(summary['pairs'].max())} pairs (σ 0.25–4, n 2–8, "
+                 "overlaps 0.01–10 % of the smallest semi-axis; without n within 0.01 of an integer, which stock "
+                 "rounds)\n★ default setting; missing contacts count as error 1 (π for the normal); "
+                 "filled: new contact (cold), open: persistent (warm)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
 
 def print_summary(df, summary):
+    for subset, title in (("all", "all pairs"), (SOLVER_SUBSET, "pairs whose n stock does not round")):
+        print_default_table(df[df.subset == subset], title)
+    print(f"\nEvery setting, {SOLVER_SUBSET} (mean ns, median / max relative overlap error, median / max normal error):")
+    for _, r in summary[summary.subset == SOLVER_SUBSET].sort_values(["method", "start", "ns_mean"]).iterrows():
+        print(f"  {r.method} {r.start} {r.setting:34s} {r.ns_mean:8.0f} ns  iters {r.iterations_mean:6.2f}  "
+              f"overlap {r.overlap_error_median:.1e} / {r.overlap_error_max:.1e}  "
+              f"normal {r.normal_error_median:.1e} / {r.normal_error_max:.1e}  missing {int(r.missing)}")
+
+
+def print_default_table(df, title):
     default = df[df.default_setting == 1]
-    print("\nDefault settings (add-on tol=1e-12; stock tol1=1e-10, Niter=100000, stagnation 1e-3):")
+    print(f"\nDefault settings (add-on tol=1e-12; stock tol1=1e-10, Niter=100000, stagnation 1e-3), {title}:")
     print(f"{'':14s}{'ns/contact':>11s}{'iters mean':>11s}{'iters max':>10s}"
           f"{'overlap err med/max':>24s}{'normal err med/max':>22s}{'cp err med/max':>22s}{'missing':>8s}")
     for (method, start), g in default.groupby(["method", "start"]):
@@ -98,11 +128,6 @@ def print_summary(df, summary):
         ns = default[default.start == start].pivot(index="pair_id", columns="method", values="ns_per_call")
         print(f"{start}: stock / add-on cost = {ns.stock.mean() / ns.addon.mean():.2f} (ratio of means over the same "
               f"{len(ns)} pairs; median of per-pair ratios {np.median(ns.stock / ns.addon):.2f})")
-    print("\nEvery setting (mean ns, median / max relative overlap error, median / max normal error):")
-    for _, r in summary.sort_values(["method", "start", "ns_mean"]).iterrows():
-        print(f"  {r.method} {r.start} {r.setting:34s} {r.ns_mean:8.0f} ns  iters {r.iterations_mean:6.2f}  "
-              f"overlap {r.overlap_error_median:.1e} / {r.overlap_error_max:.1e}  "
-              f"normal {r.normal_error_median:.1e} / {r.normal_error_max:.1e}  missing {int(r.missing)}")
 
 
 def main(argv=None):
@@ -127,6 +152,7 @@ def main(argv=None):
     print(f"reference overlaps: {ref.ref_overlap_fraction.min():.1e} .. {ref.ref_overlap_fraction.max():.1e} "
           "of the smallest semi-axis")
 
+    df = with_subsets(df)
     summary = aggregate(df)
     args.out.mkdir(parents=True, exist_ok=True)
     summary.to_csv(args.out / "contact_pareto.csv", index=False, float_format="%.4g")
