@@ -6,7 +6,8 @@ Runs build/bench/contact_bench pareto (sigma 0.25-4, n 2-8, random orientations,
 the smallest semi-axis, cold and warm starts, every tolerance / iteration-cap setting), computes the
 independent reference (tests/python/superquadric_reference.py) for every pair, and writes
 DIR/contact_pareto.csv (one row per pair subset, method, start and setting) and DIR/contact_pareto.png (error
-against ns per contact). Prints the summary of the default settings. DIR defaults to docs/bench.
+against ns per contact). Prints the summary of the default settings. DIR defaults to docs/bench
+(with --quick, to the work directory under build/bench).
 """
 import argparse
 from pathlib import Path
@@ -130,19 +131,43 @@ def print_default_table(df, title):
               f"{len(ns)} pairs; median of per-pair ratios {np.median(ns.stock / ns.addon):.2f})")
 
 
+def cost_ratios(results):
+    """stock / add-on ratio of the mean ns per contact of the default settings, per start."""
+    default = results[results.default_setting == 1]
+    means = default.groupby(["start", "method"])["ns_per_call"].mean()
+    return {start: means[start, "stock"] / means[start, "addon"] for start in ("cold", "warm")}
+
+
+def timed_runs(args):
+    """Runs the benchmark args.runs times (the machine's load changes between runs). Results are
+    deterministic except the timings: those of run 0 are kept, with ns_per_call the median over runs."""
+    runs = [run_benchmark("pareto", args.workdir / f"run{k}", "--pairs", args.pairs, "--reps", args.reps)
+            for k in range(args.runs)]
+    pairs, results = runs[0]
+    ratios = pd.DataFrame([cost_ratios(r) for _, r in runs])
+    results["ns_per_call"] = np.median(np.stack([r["ns_per_call"].to_numpy() for _, r in runs]), axis=0)
+    results.to_csv(args.workdir / "results.csv", index=False)
+    pairs.to_csv(args.workdir / "pairs.csv", index=False)
+    return pairs, results, ratios
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smoke test: 20 pairs, 2 repetitions")
     parser.add_argument("--pairs", type=int, default=2000)
-    parser.add_argument("--reps", type=int, default=5, help="timing repetitions (median taken)")
-    parser.add_argument("--out", type=Path, default=DOCS, help="where contact_pareto.csv and .png go")
+    parser.add_argument("--reps", type=int, default=5, help="timing repetitions per run (median taken)")
+    parser.add_argument("--runs", type=int, default=3,
+                        help="benchmark processes; each gives its own cost ratios, ns_per_call is the median over runs")
+    parser.add_argument("--out", type=Path,
+                        help="where contact_pareto.csv and .png go (default docs/bench; with --quick the workdir)")
     parser.add_argument("--workdir", type=Path, default=REPO / "build" / "bench" / "pareto",
                         help="raw pairs.csv, results.csv and errors.csv")
     args = parser.parse_args(argv)
     if args.quick:
-        args.pairs, args.reps = 20, 2
+        args.pairs, args.reps, args.runs = 20, 2, 1
+    args.out = args.out or (args.workdir if args.quick else DOCS)  # a smoke test leaves docs/bench alone
 
-    pairs, results = run_benchmark("pareto", args.workdir, "--pairs", args.pairs, "--reps", args.reps)
+    pairs, results, ratios = timed_runs(args)
     ref = reference_for(pairs)
     untrusted = ref.loc[~ref.ref_trusted, "pair_id"]
     if len(untrusted):
@@ -158,6 +183,10 @@ def main(argv=None):
     summary.to_csv(args.out / "contact_pareto.csv", index=False, float_format="%.4g")
     plot(summary, args.out / "contact_pareto.png")
     print_summary(df, summary)
+    print("\nstock / add-on cost of the default settings, each run on its own (interleaved on the same pairs):")
+    for start in ("cold", "warm"):
+        print(f"  {start}: " + ", ".join(f"{v:.2f}" for v in ratios[start]) + f"; median {ratios[start].median():.2f}")
+    ratios.to_csv(args.out / "contact_pareto_cost_ratios.csv", index_label="run", float_format="%.4g")
     print(f"\nwrote {args.out / 'contact_pareto.csv'} and {args.out / 'contact_pareto.png'}")
 
 

@@ -9,13 +9,15 @@ independent reference (tests/python/superquadric_reference.py), every result is 
 
   correct  the solver claims success and the overlap is within 0.1 %, the normal within 1e-3 rad;
   wrong    the solver claims success (stock: no fail flag) but misses the contact or is off by more;
+  (correct results off by more than 1e-6 are also counted, as "inaccurate");
   failed   the solver says it failed (add-on: FAILED, no force; stock: its fail flag, which stock's
            surface model ignores: it applies the force of the last iterate);
   NaN      a non-finite overlap, normal or contact point.
 Fallbacks are the add-on's line-searched or bisection stages and stock's golden-section line searches.
 
 Writes DIR/stability_map.csv (every metric per cell of every map) and DIR/stability_<x>_<y>.png heat
-maps, and prints where each method fails. DIR defaults to docs/bench.
+maps, and prints where each method fails. DIR defaults to docs/bench
+(with --quick, to the work directory under build/bench).
 """
 import argparse
 from pathlib import Path
@@ -30,12 +32,15 @@ import pandas as pd  # noqa: E402
 from bench_common import DOCS, REPO, reference_for, run_benchmark, with_errors  # noqa: E402
 
 WRONG_OVERLAP, WRONG_NORMAL = 1e-3, 1e-3
+INACCURATE = 1e-6  # a correct result off by more than this, in overlap (relative) or normal (rad)
 MAPS = [("sigma", "n"), ("sigma", "overlap_target"), ("n", "overlap_target"), ("sigma", "rotation_jump"),
         ("n", "rotation_jump")]
 AXIS_LABELS = {"sigma": "σ = c/a", "n": "blockiness n", "overlap_target": "overlap / smallest semi-axis",
                "rotation_jump": "rotation per step [rad]"}
 METRICS = {"correct_pct": ("correct %", "RdYlGn", (0, 100)), "failed_pct": ("failed %", "Reds", (0, None)),
-           "wrong_pct": ("wrong (silent) %", "Reds", (0, None)), "fallback_pct": ("fallbacks %", "Oranges", (0, None)),
+           "wrong_pct": ("wrong (silent) %", "Reds", (0, None)),
+           "inaccurate_pct": (f"correct but error > {INACCURATE:g} %", "Purples", (0, None)),
+           "fallback_pct": ("fallbacks %", "Oranges", (0, None)),
            "nan": ("NaN results", "Reds", (0, None)), "iterations_max": ("max Newton iterations", "viridis", (0, None))}
 RUNS = [("addon", "cold"), ("addon", "warm"), ("stock", "cold"), ("stock", "warm")]
 
@@ -47,6 +52,7 @@ def classify(df):
     claimed = ~df["failed"] & (df["nan"] == 0)
     df["wrong"] = df["ref_trusted"] & claimed & off
     df["correct"] = df["ref_trusted"] & claimed & ~off
+    df["inaccurate"] = df["correct"] & ((df["overlap_error"] > INACCURATE) | (df["normal_error"] > INACCURATE))
     return df
 
 
@@ -55,6 +61,7 @@ def cell_metrics(g):
     judged = max(int(trusted.sum()), 1)
     return pd.Series({"pairs": len(g), "reference_trusted": int(trusted.sum()),
                       "correct_pct": 100.0 * g["correct"].sum() / judged, "wrong_pct": 100.0 * g["wrong"].sum() / judged,
+                      "inaccurate_pct": 100.0 * g["inaccurate"].sum() / judged,
                       "failed_pct": 100.0 * g["failed"].mean(), "fallback_pct": 100.0 * g["fallback"].mean(),
                       "nan": int(g["nan"].sum()), "wrong": int(g["wrong"].sum()), "failed": int(g["failed"].sum()),
                       "fallbacks": int(g["fallback"].sum()), "iterations_mean": g["iterations"].mean(),
@@ -107,6 +114,7 @@ def describe(df):
         judged = int(g.ref_trusted.sum())
         print(f"  {method} {start}: {len(g)} pairs, correct {100 * g.correct.sum() / judged:.1f} %, "
               f"wrong (silent) {int(g.wrong.sum())}, failed {int(g.failed.sum())}, NaN {int(g.nan.sum())}, "
+              f"inaccurate (> {INACCURATE:g}) {int(g.inaccurate.sum())}, "
               f"fallbacks {int(g.fallback.sum())}, iterations mean {g.iterations.mean():.1f} max {g.iterations.max()}")
     for (method, start), g in df.groupby(["method", "start"]):
         bad = g[g.wrong | g.failed | (g.nan == 1)]
@@ -134,12 +142,14 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smoke test: one orientation per grid point")
     parser.add_argument("--repeats", type=int, default=3, help="random orientations per grid point")
-    parser.add_argument("--out", type=Path, default=DOCS, help="where stability_map.csv and the PNGs go")
+    parser.add_argument("--out", type=Path,
+                        help="where stability_map.csv and the PNGs go (default docs/bench; with --quick the workdir)")
     parser.add_argument("--workdir", type=Path, default=REPO / "build" / "bench" / "stability",
                         help="raw pairs.csv, results.csv and rows.csv")
     args = parser.parse_args(argv)
     if args.quick:
         args.repeats = 1
+    args.out = args.out or (args.workdir if args.quick else DOCS)  # a smoke test leaves docs/bench alone
 
     pairs, results = run_benchmark("stability", args.workdir, "--repeats", args.repeats)
     ref = reference_for(pairs)
