@@ -36,7 +36,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -224,8 +223,8 @@ void applyStockKnobs(const Setting& s) {
   sqbench::stockStagnationTolerance = s.stagnation;
 }
 
-const sq::SolverSettings kAddonDefaults;
-const Setting kAddonDefault{Method::ADDON, kAddonDefaults.residualTolerance, kAddonDefaults.maxNewtonIterations, NAN, true};
+const sq::SolverSettings kKernelDefaults;
+const Setting kAddonDefault{Method::ADDON, kKernelDefaults.residualTolerance, kKernelDefaults.maxNewtonIterations, NAN, true};
 const Setting kStockDefault{Method::STOCK, 1e-10, 100000, 1e-3, true};
 
 std::vector<Setting> paretoSettings() {
