@@ -27,7 +27,7 @@ struct SolverSettings {
   int maxDampedIterations = 80;
   int maxBisectionSteps = 64;
   int maxPolishIterations = 8;  // plain Newton after the bisection
-  int coldStartRefinements = 3;  // support-point updates of the cold start's common normal (0: centre line)
+  int coldStartRefinements = 1;  // support-point updates of the cold start's common normal (0: centre line)
   double curvatureCapFactor = 10.0;   // local radius R <= curvatureCapFactor * volume-equivalent radius
 };
 

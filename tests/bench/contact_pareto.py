@@ -117,7 +117,9 @@ def print_summary(df, summary):
 
 def print_default_table(df, title):
     default = df[df.default_setting == 1]
-    print(f"\nDefault settings (add-on tol=1e-12; stock tol1=1e-10, Niter=100000, stagnation 1e-3), {title}:")
+    addon_tolerance = default[default.method == "addon"].tolerance.iloc[0]
+    print(f"\nDefault settings (add-on tol={addon_tolerance:g}; stock tol1=1e-10, Niter=100000, stagnation 1e-3), "
+          f"{title}:")
     print(f"{'':14s}{'ns/contact':>11s}{'iters mean':>11s}{'iters max':>10s}"
           f"{'overlap err med/max':>24s}{'normal err med/max':>22s}{'cp err med/max':>22s}{'missing':>8s}")
     for (method, start), g in default.groupby(["method", "start"]):
