@@ -527,6 +527,18 @@ inline WallContact contactInsideCylinder(const Shape& shape, const Pose& pose, c
   return detail::wallContactAt(shape, pose, deepest, u, dot(u, deepest - axisPoint) - radius, -0.5 / radius, settings);
 }
 
+// Barycentric weights (w0, w1, w2), summing to 1, of the orthogonal projection of p onto the plane of the
+// triangle (a, b, c). Outside the triangle some weights are negative; a field linear over the plane, such
+// as the velocity of a rigidly moving triangle, is interpolated exactly either way. NaN for a degenerate triangle.
+inline Vec3 barycentricWeights(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a, d = p - a;
+  const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), dp1 = dot(d, e1), dp2 = dot(d, e2);
+  const double det = d11 * d22 - d12 * d12;
+  if (!(det > 1e-14 * d11 * d22)) return Vec3{std::nan(""), std::nan(""), std::nan("")};
+  const double w1 = (d22 * dp1 - d12 * dp2) / det, w2 = (d11 * dp2 - d12 * dp1) / det;
+  return Vec3{1.0 - w1 - w2, w1, w2};
+}
+
 // ---------------------------------------------------------------- Hertz normal force (eqs. 4-5)
 inline double effectiveYoungsModulus(double Ei, double nui, double Ej, double nuj) {
   return 1.0 / ((1.0 - nui * nui) / Ei + (1.0 - nuj * nuj) / Ej);

@@ -8,14 +8,17 @@
    sidata fields
      reads  (pair): i, j, contact_history, v_i, v_j, omega_i, omega_j
                     (+ atom->x, quaternion, shape, blockiness, tag)
-     reads  (wall): i, en, deltan, contact_point, delta, radi, mesh,
-                    contact_history, v_i, v_j, omega_i
+     reads  (wall): i, radi, contact_history, v_i, omega_i; primitive walls:
+                    primitive_wall_type, primitive_wall_param, primitive_wall_omega;
+                    meshes: en, contact_point, mesh, j (the triangle), v_j
      writes (both): is_non_spherical = true, deltan (overlap), en (unit,
                     from the partner into i), contact_point, reff (the
                     volume-equivalent R* = radi radj/(radi+radj), wall: radi,
                     i.e. what stock `hertz` uses with stock `surface
                     superquadric` and curvatureLimitFactor 0), vn, vtr1-3,
-                    wr1-3, cri, crj (stock surfacesIntersectNonSpherical)
+                    wr1-3, cri, crj (stock surfacesIntersectNonSpherical);
+                    wall: v_j (the wall's velocity at the contact point), and for
+                    primitive walls delta (centre minus wall point, along en)
      history: sqmidway_warm (flag, offset x/y/z, mu): the midway point of
               the previous step, relative to the centre of the particle
               with the lower tag, so both ranks and both orders of a pair
@@ -25,11 +28,16 @@
               the capped local radii R_i, R_j of sidata.i and sidata.j at their
               surface points (wall: R_i, and 0), for rolling_friction
               cdt/curvature (eq. 9).
-   Walls: fix wall/gran detects superquadric-wall contacts itself (stock
-   plane_intersection / resolveTriSuperquadricContact) and supplies the
-   normal and a point of the (tangent) plane; this model then re-solves the
-   overlap, the deepest point and R* exactly against that plane with
-   sqmidway::contactWithPlane.
+   Walls: primitive planes and cylinders are detected and solved here, exactly
+   (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): the model
+   publishes the history name "primitive_wall_resolver", so fix wall/gran
+   (patches/0003) calls checkSurfaceIntersect for them instead of its
+   tangent-plane test. Meshes: fix wall/gran detects the contact
+   (resolveTriSuperquadricContact) and supplies the normal and a point of the
+   face or edge plane; this model re-solves the overlap, the deepest point and
+   R* exactly against that plane. The wall velocity at the contact point is
+   omega x r for a cylinder turned by `shear`, and the barycentric
+   interpolation of the node velocities for a moving mesh.
 ------------------------------------------------------------------------- */
 
 #ifdef SURFACE_MODEL
@@ -47,6 +55,8 @@ SURFACE_MODEL(SURFACE_SUPERQUADRIC_MIDWAY,superquadric/midway,6)
 #include "comm.h"
 #include "error.h"
 #include "math_extra_liggghts_nonspherical.h"
+#include "primitive_wall_definitions.h"
+#include "tri_mesh.h"
 #include "superquadric_midway_kernels.h"
 #include <cmath>
 #include <cstdio>
@@ -115,6 +125,7 @@ namespace ContactModels
       radius_offset = hsetup->add_history_value("sqmidway_ri", "0");
       hsetup->add_history_value("sqmidway_rj", "0");
       cmb->add_history_offset("sqmidway_ri", radius_offset);
+      cmb->add_history_offset("primitive_wall_resolver", warm_offset);  // a capability flag for fix wall/gran
     }
 
     ~SurfaceModel()
@@ -145,6 +156,7 @@ namespace ContactModels
     // Pair narrow phase: the midway-point solve, in the canonical order (lower tag first).
     inline bool checkSurfaceIntersect(SurfacesIntersectData & sidata)
     {
+      if (sidata.is_wall) return primitiveWallContact(sidata);
       sidata.is_non_spherical = true;
       double * const hist = sidata.contact_history;
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
@@ -200,36 +212,107 @@ namespace ContactModels
     inline void tally_pw(double, int, int, int) {}
 
   private:
-    // fix wall/gran found the contact; re-solve it against the plane it reports. sidata.en is the
-    // plane normal into the particle side. A point of the plane: for a primitive wall the foot of the
-    // centre (x_i - sidata.delta), for a mesh the face/edge point resolveTriSuperquadricContact wrote.
+    double wallVelocity[3];  // scratch for sidata.v_j: the wall's velocity at the current contact point
+
+    // A point of the axis of a primitive cylinder, level with x along the axis. Stock's Cylinder<axis>
+    // convention: param = (radius, centre coordinate (axis+1)%3, centre coordinate (axis+2)%3).
+    static sqmidway::Vec3 cylinderAxisPoint(int axis, const double * param, sqmidway::Vec3 x)
+    {
+      x[(axis + 1) % 3] = param[1];
+      x[(axis + 2) % 3] = param[2];
+      return x;
+    }
+
+    // Stores a solved wall contact: deltan, contact_point and the history radii (R_i; the wall's own is
+    // 0). False, with zero overlap, if there is no contact or the solve failed (counted).
+    bool publishWallContact(SurfacesIntersectData & sidata, const sqmidway::WallContact & w)
+    {
+      const bool contact = w.status == sqmidway::ContactStatus::CONTACT;
+      if (w.status == sqmidway::ContactStatus::FAILED) { ++diag.failures; countFailure("wall"); }
+      sidata.deltan = contact ? w.overlap : 0.0;
+      if (contact) put(w.contactPoint, sidata.contact_point);
+      if (sidata.contact_history) {
+        const double radius = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
+        sidata.contact_history[reff_offset] = contact ? w.effectiveRadius : radius;
+        sidata.contact_history[radius_offset] = radius;
+        sidata.contact_history[radius_offset + 1] = 0.0;
+      }
+      return contact;
+    }
+
+    // Primitive wall (fix wall/gran calls checkSurfaceIntersect with is_wall, patches/0003): the exact
+    // contact with the plane, or with the inside of the cylinder, of sidata.primitive_wall_type/param.
+    // Writes deltan, en, delta and contact_point (see publishWallContact); false if there is no contact.
+    bool primitiveWallContact(SurfacesIntersectData & sidata)
+    {
+      using namespace PRIMITIVE_WALL_DEFINITIONS;
+      sidata.is_non_spherical = true;
+      const int i = sidata.i, type = sidata.primitive_wall_type;
+      const double * const param = sidata.primitive_wall_param;
+      const sqmidway::Vec3 x{atom->x[i][0], atom->x[i][1], atom->x[i][2]};
+      sqmidway::WallContact w;
+      if (type == XPLANE || type == YPLANE || type == ZPLANE) {
+        sqmidway::Vec3 point = x, normal;
+        point[type] = param[0];
+        normal[type] = x[type] > param[0] ? 1.0 : -1.0;  // towards the particle's side, as stock's Plane
+        w = sqmidway::contactWithPlane(shapeOf(i), poseOf(i), point, normal, solver);
+      } else if (type == XCYLINDER || type == YCYLINDER || type == ZCYLINDER) {
+        const int axis = type - XCYLINDER;
+        const double radius = param[0];  // > 0, checked by fix wall/gran (patches/0003)
+        const sqmidway::Vec3 axisPoint = cylinderAxisPoint(axis, param, x);
+        const double distance = norm(x - axisPoint);
+        if (!(distance < radius)) {
+          char msg[300];
+          snprintf(msg, sizeof msg, "surface superquadric/midway: particle %d is outside the primitive %s (its centre "
+                   "is %g from the axis, radius %g); only contacts with the inside of a cylinder are supported",
+                   (int)atom->tag[i], wallString[type], distance, radius);
+          error->one(FLERR, msg);
+        }
+        sqmidway::Vec3 direction;
+        direction[axis] = 1.0;
+        w = sqmidway::contactInsideCylinder(shapeOf(i), poseOf(i), axisPoint, direction, radius, solver, diag);
+      } else
+        error->one(FLERR, "surface superquadric/midway: unknown primitive wall type");
+      if (!publishWallContact(sidata, w)) return false;
+      const sqmidway::Vec3 en = -w.normal;  // into the particle
+      put(en, sidata.en);
+      put(dot(x - w.contactPoint, en) * en, sidata.delta);  // fix wall/gran's compute_force takes en from it
+      return true;
+    }
+
+    // In surfacesIntersect, after compute_force has set radi to the volume-equivalent radius and v_j to
+    // the fix's wall velocity. Primitive walls were solved in primitiveWallContact; a cylinder turned by
+    // `shear` moves with omega x r at the contact point. A mesh contact found by fix wall/gran is
+    // re-solved against the plane it reports: sidata.en, the normal into the particle side, through the
+    // face or edge point resolveTriSuperquadricContact wrote to contact_point; a moving mesh moves with
+    // the barycentric interpolation of its node velocities at the new contact point.
     void wallContact(SurfacesIntersectData & sidata)
     {
       sidata.is_non_spherical = true;
-      const int i = sidata.i;
-      const sqmidway::Vec3 m{sidata.en[0], sidata.en[1], sidata.en[2]};
-      sqmidway::Vec3 p{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]};
-      if (!sidata.mesh)
-        p = sqmidway::Vec3{atom->x[i][0] - sidata.delta[0], atom->x[i][1] - sidata.delta[1], atom->x[i][2] - sidata.delta[2]};
-      const sqmidway::WallContact w = sqmidway::contactWithPlane(shapeOf(i), poseOf(i), p, m, solver);
       sidata.reff = sidata.radi;
-      if (w.status == sqmidway::ContactStatus::CONTACT) {
-        sidata.deltan = w.overlap;
-        put(w.contactPoint, sidata.contact_point);
-        if (sidata.contact_history) {
-          sidata.contact_history[reff_offset] = w.effectiveRadius;
-          sidata.contact_history[radius_offset] = w.particleRadius;
-          sidata.contact_history[radius_offset + 1] = 0.0;  // a wall has no curvature radius of its own here
-        }
-      } else {
-        // stock detection and the exact plane disagree at grazing incidence, or the solve failed: no force
-        if (w.status == sqmidway::ContactStatus::FAILED) { ++diag.failures; countFailure("wall"); }
-        sidata.deltan = 0.0;
-        if (sidata.contact_history) {
-          sidata.contact_history[reff_offset] = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
-          sidata.contact_history[radius_offset] = sidata.contact_history[reff_offset];
-          sidata.contact_history[radius_offset + 1] = 0.0;
-        }
+      const int i = sidata.i;
+      const sqmidway::Vec3 cp0{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]};
+      if (sidata.mesh) {
+        const sqmidway::Vec3 m{sidata.en[0], sidata.en[1], sidata.en[2]};
+        if (!publishWallContact(sidata, sqmidway::contactWithPlane(shapeOf(i), poseOf(i), cp0, m, solver))) return;
+        MultiVectorContainer<double,3,3> * const nodeVelocity =
+            sidata.mesh->prop().getElementProperty<MultiVectorContainer<double,3,3> >("v");
+        if (!nodeVelocity) return;  // a fixed mesh: v_j is zero
+        double node[3][3];
+        for (int k = 0; k < 3; ++k) sidata.mesh->node(sidata.j, k, node[k]);
+        const sqmidway::Vec3 weight = sqmidway::barycentricWeights(
+            sqmidway::Vec3{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]},
+            sqmidway::Vec3{node[0][0], node[0][1], node[0][2]}, sqmidway::Vec3{node[1][0], node[1][1], node[1][2]},
+            sqmidway::Vec3{node[2][0], node[2][1], node[2][2]});
+        double ** const v = nodeVelocity->begin()[sidata.j];
+        for (int d = 0; d < 3; ++d) wallVelocity[d] = weight[0] * v[0][d] + weight[1] * v[1][d] + weight[2] * v[2][d];
+        sidata.v_j = wallVelocity;
+      } else if (sidata.primitive_wall_omega) {
+        const int axis = sidata.primitive_wall_type - PRIMITIVE_WALL_DEFINITIONS::XCYLINDER;
+        const double * const om = sidata.primitive_wall_omega;
+        const sqmidway::Vec3 r = cp0 - cylinderAxisPoint(axis, sidata.primitive_wall_param, cp0);
+        put(cross(sqmidway::Vec3{om[0], om[1], om[2]}, r), wallVelocity);
+        sidata.v_j = wallVelocity;
       }
     }
 

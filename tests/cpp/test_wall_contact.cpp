@@ -137,3 +137,21 @@ TEST(Plane, FlatFaceOnAPlaneHasTheCappedRadius) {
   EXPECT_NEAR(w.overlap, 0.01, 1e-14);
   EXPECT_NEAR(w.effectiveRadius, 10.0 * cube.volumeEquivalentRadius, 1e-12);
 }
+
+TEST(Mesh, BarycentricWeightsInterpolateARigidVelocityExactly) {
+  // A triangle of a rotating drum: node velocities omega x r; the interpolated velocity at any point of
+  // the triangle's plane, inside or outside the triangle, is omega x r there.
+  const Vec3 omega{0.3, -0.2, 1.5}, origin{0.01, 0.02, -0.03};
+  const Vec3 a{0.05, 0.0, 0.0}, b{0.049, 0.003, 0.0}, c{0.05, 0.0, 0.02};
+  auto velocity = [&](const Vec3& r) { return cross(omega, r - origin); };
+  const Vec3 n = (1.0 / norm(cross(b - a, c - a))) * cross(b - a, c - a);
+  for (const Vec3& inPlane : {(1.0 / 3.0) * (a + b + c), 0.2 * a + 0.7 * b + 0.1 * c, 1.4 * b - 0.4 * c}) {
+    const Vec3 p = inPlane + 3e-6 * n;  // off the plane: weights of the projection
+    const Vec3 w = barycentricWeights(p, a, b, c);
+    EXPECT_NEAR(w.x + w.y + w.z, 1.0, 1e-14);
+    EXPECT_NEAR(norm(w.x * a + w.y * b + w.z * c - inPlane), 0.0, 1e-15);
+    const Vec3 v = w.x * velocity(a) + w.y * velocity(b) + w.z * velocity(c);
+    EXPECT_NEAR(norm(v - velocity(inPlane)), 0.0, 1e-15);
+  }
+  EXPECT_TRUE(std::isnan(barycentricWeights(a, a, b, a + 2.0 * (b - a)).x));  // degenerate (collinear)
+}
