@@ -1,6 +1,7 @@
 """Add-on model against drum walls (tests/decks/in.addon_drum): the exact primitive `zcylinder` turned by
 `shear` against a fine rotating STL drum, the wall velocity at the contact point, a contact that stock's
 tangent-plane test misses, bad input, and stock models unchanged by patches/0003."""
+import hashlib
 import math
 import subprocess
 import sys
@@ -96,19 +97,32 @@ def test_resting_ellipsoid_agrees_with_a_fine_mesh_drum(drum_runs):
     assert force(cyl)[1] / weight == pytest.approx(1.0, abs=2e-3), "the wall carries the weight"
 
 
+def slip_ratio(r):
+    """(v_t + omega_z a) / (omega R): the spheroid's surface velocity at the contact over the drum's."""
+    tangential_velocity = (-r.y * r.vx + r.x * r.vy) / np.hypot(r.x, r.y)
+    return ((tangential_velocity + r.omegaz * SPHEROID["a"]) / (OMEGA * R))[r.step >= TRANSIENT]
+
+
 @pytest.mark.parametrize("wall", ["analytic", "mesh"])
 def test_rolling_spheroid_moves_with_the_wall_at_the_contact(drum_runs, wall):
     """The spheroid is dragged by the wall until it rolls without slipping: its surface point at the
     contact moves with the drum, v_t + omega_z a = omega R (v_t: the centre's velocity along z x r)."""
     r = drum_runs["spheroid", wall]
-    late = r.step >= TRANSIENT
-    radial = np.hypot(r.x, r.y)
-    tangential_velocity = (-r.y * r.vx + r.x * r.vy) / radial
-    slip = (tangential_velocity + r.omegaz * SPHEROID["a"]) / (OMEGA * R)
-    print(f"\n{wall}: contact-point velocity / wall velocity: mean {slip[late].mean():.5f}, "
-          f"range {slip[late].min():.5f} to {slip[late].max():.5f}; first wall force x {r.fx[0]:.3e} N")
+    slip = slip_ratio(r)
+    print(f"\n{wall}: contact-point velocity / wall velocity: mean {slip.mean():.5f}, "
+          f"range {slip.min():.5f} to {slip.max():.5f}; first wall force x {r.fx[0]:.3e} N")
     assert r.fx[0] > 0, "at the bottom the wall moves along +x and drags the particle with it"
-    assert slip[late].min() > 0.995 and slip[late].max() < 1.005
+    assert slip.min() > 0.995 and slip.max() < 1.005
+
+
+def test_stock_cylinder_wall_moves_at_the_particle_centre(tmp_path):
+    """For comparison: stock fix wall/gran feeds omega x r at the particle's centre, R - a from the axis,
+    so with a stock model the spheroid rolls at (R - a) / R of the drum's speed."""
+    r = run(tmp_path, "stock", contact_model=STOCK, omega=OMEGA, **SPHEROID)
+    slip = slip_ratio(r)
+    print(f"\nstock zcylinder: contact-point velocity / wall velocity: mean {slip.mean():.5f}, (R - a) / R = "
+          f"{(R - SPHEROID['a']) / R:.5f}")
+    assert slip.mean() == pytest.approx((R - SPHEROID["a"]) / R, abs=2e-3)
 
 
 def test_primitive_cylinder_contact_that_the_tangent_plane_misses(liggghts, tmp_path):
@@ -157,3 +171,18 @@ def test_particle_outside_the_primitive_cylinder_is_rejected(liggghts, tmp_path)
     proc = liggghts(DECK, check=False, R=0.01, py=-0.0105, g=0, steps=10, out=tmp_path / "out.txt")
     assert proc.returncode != 0
     assert "particle 1 is outside the primitive zcylinder" in proc.stdout + proc.stderr
+
+
+# sha256 of the whole fix print output (every printed digit) of build/liggghts before patches/0003, for
+# the same deck and variables; regenerate only with a build that does not have that patch.
+STOCK_BEFORE_PATCH = {
+    "zplane": (DECKS / "in.addon_wall", {}, "0143ca70534dbd8877e09b22bebe66a44b758938b147e6ad7fc0e4fb1bcfbc58"),
+    "zcylinder with shear": (DECK, {"py": -0.048002}, "2a23c24d17261064e43791a47bfdd54e5d9d0528680e73d2ad23442787bb41e2"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(STOCK_BEFORE_PATCH))
+def test_stock_model_on_primitive_walls_is_unchanged_by_the_patch(liggghts, tmp_path, case):
+    deck, variables, expected = STOCK_BEFORE_PATCH[case]
+    liggghts(deck, contact_model=STOCK, out=tmp_path / "out.txt", **variables)
+    assert hashlib.sha256((tmp_path / "out.txt").read_bytes()).hexdigest() == expected
