@@ -156,7 +156,7 @@ namespace ContactModels
     // Pair narrow phase: the midway-point solve, in the canonical order (lower tag first).
     inline bool checkSurfaceIntersect(SurfacesIntersectData & sidata)
     {
-      if (sidata.is_wall) return primitiveWallContact(sidata);
+      if (sidata.is_wall) return primitiveWallContact(sidata);  // fix wall/gran, primitive walls (patches/0003)
       sidata.is_non_spherical = true;
       double * const hist = sidata.contact_history;
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
