@@ -32,11 +32,10 @@ def test_diagnostics_count_solves_only_where_particles_touch(liggghts, tmp_path)
     one, two, three = (table.xs(k, level="id") for k in (1, 2, 3))
     # 3 is far from everything: never a narrow-phase solve.
     assert (three[[SOLVES, ITERATIONS, WORST, FALLBACKS, FAILURES]] == 0).all().all()
-    # 2 is solved once per step against 1 (bounding spheres overlap); 1 also against the plane while it
-    # bounces on it. The wall solve is closed form: it adds a solve but no Newton iterations.
+    # 2 is solved once per step against 1 (bounding spheres overlap); 1 also against the plane, which it
+    # never leaves by more than its bounding radius. The plane solve is closed form: no Newton iterations.
     assert (two[SOLVES] == 1).all()
-    wall_solves = one[SOLVES] - two[SOLVES]
-    assert set(wall_solves) == {0, 1}, "1 leaves the plane and lands again"
+    assert (one[SOLVES] - two[SOLVES] == 1).all()
     assert (one[ITERATIONS] == two[ITERATIONS]).all(), "the pair's iterations count for both particles"
     assert two[ITERATIONS].max() >= 1, "a moving pair needs Newton steps"
     assert (two[WORST] == two[ITERATIONS]).all(), "one solve per step: its worst is its total"
