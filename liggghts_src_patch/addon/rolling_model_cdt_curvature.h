@@ -13,8 +13,9 @@
    with `rollingEffectiveRadius on` both are R* (angular momentum conserved).
    Regularised: the torques are scaled down so that within one step they
    can stop the relative rotation but never reverse it.
-   Without superquadric/midway: spheres use R_i = radius (exact), R* = stock's
-   reff; superquadric particles need rollingEffectiveRadius on (error otherwise).
+   Without superquadric/midway: spheres use R_i = their radius (exact) and
+   R* = radi radj/(radi+radj) (wall: radi); superquadric particles need
+   rollingEffectiveRadius on, R* then is the surface model's reff (error otherwise).
 
    Settings: rollingEffectiveRadius on/off (default off).
    Properties: coefficientRollingFriction (mu_r >= 0, peratomtypepair),
@@ -130,8 +131,8 @@ namespace ContactModels
       const double * hist = sidata.contact_history;
       if (useEffectiveRadius) {
         double reff = (hist && reff_offset >= 0) ? hist[reff_offset] : 0.0;
-        if (!(reff > 0.0))
-          reff = (sidata.is_non_spherical || sidata.is_wall) ? sidata.reff : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
+        if (!(reff > 0.0) && sidata.is_non_spherical) reff = sidata.reff;
+        if (!(reff > 0.0)) reff = sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
         Ri = reff;
         Rj = sidata.is_wall ? 0.0 : reff;
         return;
