@@ -309,3 +309,42 @@ def test_bad_friction_input_gives_a_clear_error(liggghts, tmp_path, bad, message
     text = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert message in text, text[-2000:]
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Restart in the middle of a sliding and rolling contact
+# ---------------------------------------------------------------------------------------------------------------
+
+DUMP_COLUMNS = ["id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"]
+
+
+def restart_difference(liggghts, tmp_path, **damping):
+    """A spheroid launched along y without spin on a plane: it slides while friction spins it up against the
+    rolling torque; the restart falls in the sliding phase (slip velocity still > 60 % of its start value).
+    Returns max over columns of max |A - B| / max |A| between the uninterrupted run A and the restarted run B."""
+    z0 = A - resting_overlap(SPHEROID_MASS * G, SPHEROID_RADIUS)
+    common = dict(SPHEROID, contact_model=ADDON, z0=z0, g=G, vy=0.1, mu=0.5, mur=0.05, dt=2e-6, steps=400, half=200,
+                  restart=tmp_path / "wall.restart", every=10, **damping)
+    liggghts(DECK, stage=0, final=tmp_path / "A.dump", out=tmp_path / "A.txt", **common)
+    liggghts(DECK, stage=1, final=tmp_path / "B1.dump", out=tmp_path / "B1.txt", **common)
+    liggghts(DECK, stage=2, final=tmp_path / "B.dump", out=tmp_path / "B.txt", **common)
+    frames = [pd.read_csv(tmp_path / f"{tag}.dump", sep=r"\s+", skiprows=9, header=None, names=DUMP_COLUMNS)
+              for tag in ("A", "B", "B1")]
+    a, b, mid = (f.drop(columns="id") for f in frames)
+    slip = abs(mid.vy.iloc[0] + A * mid.wx.iloc[0])
+    assert slip > 0.06 and abs(mid.wx.iloc[0]) > 0.0, "the restart must fall in the sliding and rolling phase"
+    return float(((a - b).abs().max() / a.abs().max().replace(0.0, 1.0)).max())
+
+
+@pytest.mark.parametrize("Cn,Ct", [
+    (0.0, 0.0),
+    (0.0, 0.3),
+    pytest.param(0.3, 0.3, marks=pytest.mark.xfail(strict=True, reason=(
+        "known LIGGGHTS effect (as in test_addon_restart_mpi.py): the `run` setup after read_restart recomputes the "
+        "forces with full-step instead of half-step velocities, so the normal damping force differs; measured "
+        "1.0e-06 relative with C_n = 0.3 (the same with C_t = 0, bit-identical with C_n = 0)"))),
+])
+def test_restart_mid_sliding_rolling_contact_continues_within_1e_10(liggghts, tmp_path, Cn, Ct):
+    diff = restart_difference(liggghts, tmp_path, Cn=Cn, Ct=Ct)
+    print(f"\nC_n = {Cn}, C_t = {Ct}: restarted vs uninterrupted, max relative difference {diff:.1e}")
+    assert diff <= 1e-10
