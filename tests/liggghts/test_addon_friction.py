@@ -312,6 +312,38 @@ def test_bad_friction_input_gives_a_clear_error(liggghts, tmp_path, bad, message
 
 
 # ---------------------------------------------------------------------------------------------------------------
+# Particle-particle: momentum, and angular momentum with the R* option (tests/decks/in.friction_pair)
+# ---------------------------------------------------------------------------------------------------------------
+
+PAIR_COLUMNS = ["id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "mass", "radius"]
+
+
+def momenta(path):
+    """Total linear and angular momentum (about the origin) of the spheres in a write_dump file."""
+    f = pd.read_csv(path, sep=r"\s+", skiprows=9, header=None, names=PAIR_COLUMNS)
+    r, v, w = f[["x", "y", "z"]].to_numpy(), f[["vx", "vy", "vz"]].to_numpy(), f[["wx", "wy", "wz"]].to_numpy()
+    m, inertia = f.mass.to_numpy()[:, None], (0.4 * f.mass * f.radius**2).to_numpy()[:, None]
+    return (m * v).sum(axis=0), (m * np.cross(r, v) + inertia * w).sum(axis=0)
+
+
+@pytest.mark.parametrize("option", ["R*", "R_i"])
+def test_pair_collision_conserves_momentum_and_with_rstar_angular_momentum(liggghts, tmp_path, option):
+    """Two spheres of radii 2 and 3 mm in an oblique, spinning, damped collision with sliding and rolling friction."""
+    liggghts(DECKS / "in.friction_pair", first=tmp_path / "first.dump", final=tmp_path / "final.dump",
+             contact_settings="rollingEffectiveRadius on" if option == "R*" else "")
+    p0, l0 = momenta(tmp_path / "first.dump")
+    p1, l1 = momenta(tmp_path / "final.dump")
+    dp = np.linalg.norm(p1 - p0) / np.linalg.norm(p0)
+    dl = np.linalg.norm(l1 - l0) / np.linalg.norm(l0)
+    print(f"\n{option}: relative change of momentum {dp:.1e}, of angular momentum {dl:.1e}")
+    assert dp < 1e-12
+    if option == "R*":
+        assert dl < 1e-12
+    else:  # R_i != R_j: the rolling torques on the two spheres differ (documented)
+        assert dl > 1e-3
+
+
+# ---------------------------------------------------------------------------------------------------------------
 # Restart in the middle of a sliding and rolling contact
 # ---------------------------------------------------------------------------------------------------------------
 
