@@ -78,6 +78,13 @@ def test_imposed_tangential_displacement_reproduces_eq7(liggghts, tmp_path, part
     assert np.all(np.abs(rows.fy) < 1e-12 * fmax)
 
 
+def test_zero_friction_gives_no_tangential_force(liggghts, tmp_path):
+    rows, _ = run(liggghts, tmp_path, contact_model=SPHERE_MINDLIN, z0=A - 1e-6, move=1, vx=0.01, mu=0.0, Ct=0.5,
+                  steps=200, every=1)
+    assert np.all(np.isfinite(rows.fx)) and rows.fz.min() > 0.0
+    assert np.all(rows.fx == 0.0) and np.all(rows.fy == 0.0)
+
+
 # ---------------------------------------------------------------------------------------------------------------
 # Oblique impacts of a sphere on a plane: sticking at small angles, gross sliding at large ones
 # ---------------------------------------------------------------------------------------------------------------
