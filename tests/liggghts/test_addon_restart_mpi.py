@@ -104,17 +104,27 @@ def test_restart_midway_damped_contact_equals_a_split_run(liggghts, tmp_path):
     assert err < 1e-10  # measured: 0 (bit-identical)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured 7.8e-6 relative (add-on), 9.6e-6 (stock surface superquadric): not a restart defect. Any break of "
-    "a run (run N/2; run N/2 in one invocation gives the same 7.8e-6, bit-identical to the restart) re-evaluates "
-    "the forces in Verlet::setup with the full-step velocity v(n), while inside a run the force of step n used the "
-    "half-step velocity v(n-1/2); the velocity-dependent normal and tangential damping therefore differ on that "
-    "one step. With C_n = 0 the restart is bit-identical."))
-def test_restart_midway_damped_contact_reproduces_uninterrupted_run(liggghts, tmp_path):
-    a, b, _, _ = restart_runs(liggghts, tmp_path, "addon_cn02_u", Cn=0.2, mu=0.5)
+def test_restart_of_a_damped_contact_differs_without_restart_forces(liggghts, tmp_path):
+    # LIGGGHTS's Verlet::setup re-evaluates the forces of the restart step with the full-step velocity v(n);
+    # inside a run the force of step n used the half-step velocity v(n-1/2). The velocity-dependent damping
+    # therefore differs on that one step (measured 7.8e-6 relative; a split run in one invocation is
+    # bit-identical to the restart, stock surface superquadric gives 9.6e-6).
+    a, b, s, _ = restart_runs(liggghts, tmp_path, "addon_cn02_plain", Cn=0.2, mu=0.5)
     err = relative_difference(a, b)
-    print(f"\nadd-on, C_n = 0.2: restart vs uninterrupted: {err:.3e}")
+    print(f"\nadd-on, C_n = 0.2, no fix restart/forces: restart vs uninterrupted: {err:.3e}")
+    assert 1e-7 < err < 1e-4
+    assert relative_difference(s, b) == 0.0
+
+
+def test_restart_midway_damped_contact_reproduces_uninterrupted_run(liggghts, tmp_path):
+    # fix restart/forces stores the forces of every step (also in the restart file) and puts them back in
+    # the setup of a run that starts at that step.
+    a, b, s, at_restart = restart_runs(liggghts, tmp_path, "addon_cn02_exact", Cn=0.2, mu=0.5, exact_restart=1)
+    assert_mid_contact(at_restart)
+    err, split = relative_difference(a, b), relative_difference(a, s)
+    print(f"\nadd-on, C_n = 0.2, fix restart/forces: restart vs uninterrupted {err:.3e}, split run {split:.3e}")
     assert err < 1e-10
+    assert split < 1e-10
 
 
 def test_restart_stock_superquadric_undamped_frictional_contact_for_comparison(liggghts, tmp_path):
