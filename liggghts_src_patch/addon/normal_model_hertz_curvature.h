@@ -18,7 +18,10 @@
    sidata fields
      reads : itype, jtype, deltan, vn, meff, en, contact_point, i, j,
              is_wall, area_ratio, contact_history[sqmidway_reff], reff
-             (fallback when there is no history)
+             (fallback when there is no history), contact_history
+             [sqmidway_gradient] (pairs, energyConsistent: the force on i and
+             the torques on i and j are F times the stored per-unit-force
+             gradient of the Hertz potential)
      writes: reff (= the curvature R*, for rolling_friction cdt), Fn, kn
              (= 4/3 E* sqrt(R* delta), so kn*deltan is the elastic force),
              kt (= 8 G* sqrt(R* delta), for tangential history), gamman,
@@ -52,7 +55,7 @@ namespace ContactModels
   {
   public:
     NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
-      NormalModelBase(lmp, hsetup, c), Geff(NULL), ntypes(0), reff_offset(-1),
+      NormalModelBase(lmp, hsetup, c), Geff(NULL), ntypes(0), reff_offset(-1), gradient_offset(-1),
       tangential_damping(true), limitForce(false)
     {}
 
@@ -65,6 +68,7 @@ namespace ContactModels
     inline void postSettings(IContactHistorySetup *, ContactModelBase * cmb)
     {
       reff_offset = cmb->get_history_offset("sqmidway_reff");
+      gradient_offset = cmb->get_history_offset("sqmidway_gradient");
       if (reff_offset < 0)
         error->all(FLERR, "model hertz/curvature needs surface superquadric/midway (it supplies the curvature radius R*)");
     }
@@ -116,8 +120,21 @@ namespace ContactModels
       sidata.gamman = Cn[k] * std::sqrt(8. * meff * Estar[k] * sqrtval);
       sidata.gammat = tangential_damping ? 2. * Cn[k] * std::sqrt(sidata.kt * meff) : 0.0;
 
-      // force along en (from the partner into i) at the contact point: it also exerts a torque
       const double F = sidata.is_wall ? Fn * sidata.area_ratio : Fn;
+      const double * const gradient = hist && gradient_offset >= 0 ? &hist[gradient_offset] : NULL;
+      if (!sidata.is_wall && gradient && gradient[0] > 0.0) {
+        // energyConsistent: force and torques are F times the gradient of the Hertz potential per unit F_n
+        const double Fi[3] = {F * gradient[1], F * gradient[2], F * gradient[3]};
+        const double Fj[3] = {-Fi[0], -Fi[1], -Fi[2]};
+        const double torque_i[3] = {F * gradient[4], F * gradient[5], F * gradient[6]};
+        const double torque_j[3] = {F * gradient[7], F * gradient[8], F * gradient[9]};
+        vectorAdd3D(i_forces.delta_F, Fi, i_forces.delta_F);
+        vectorAdd3D(i_forces.delta_torque, torque_i, i_forces.delta_torque);
+        vectorAdd3D(j_forces.delta_F, Fj, j_forces.delta_F);
+        vectorAdd3D(j_forces.delta_torque, torque_j, j_forces.delta_torque);
+        return;
+      }
+      // force along en (from the partner into i) at the contact point: it also exerts a torque
       const double Fi[3] = {F * sidata.en[0], F * sidata.en[1], F * sidata.en[2]};
       double xci[3], torque_i[3];
       vectorSubtract3D(sidata.contact_point, atom->x[sidata.i], xci);
@@ -155,6 +172,7 @@ namespace ContactModels
     double ** Geff;
     int ntypes;
     int reff_offset;
+    int gradient_offset;  // surface superquadric/midway's overlap gradient (energyConsistent)
     bool tangential_damping;
     bool limitForce;
   };

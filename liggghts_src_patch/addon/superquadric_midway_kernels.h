@@ -533,6 +533,117 @@ inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape
   return finish(detail::pairContactAt(sys, it, si, pi, sj, pj, settings));
 }
 
+// ---------------------------------------------------------------- contact gradient
+// Derivatives of the overlap delta and of the curvature radius R* of a CONTACT result with respect to
+// rigid motions of the two particles: translations of the centres and infinitesimal rotations
+// (rotation vectors) about them. They come from differentiating eqs. 2-3 and the two surface-point
+// equations implicitly; the curvature gradient in the body frame by central differences. Forces and
+// torques that are minus the gradient of a potential U(delta, R*) are conservative, and sum to zero
+// (delta and R* are invariant under rigid motions of the pair), so energy and both momenta are kept.
+struct RigidGradient {
+  Vec3 centreI, rotationI, centreJ, rotationJ;
+};
+struct ContactGradient {
+  RigidGradient overlap, effectiveRadius;
+};
+
+namespace detail {
+
+// Gradient of the mean curvature in the body frame, by central differences (it needs third
+// derivatives of the gauge otherwise); the step is far above round-off and far below the shape's size.
+inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
+  const double h = 1e-5 * shape.volumeEquivalentRadius;
+  Vec3 g;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e;
+    e[k] = h;
+    g[k] = (meanCurvatureBody(shape, x + e) - meanCurvatureBody(shape, x - e)) / (2.0 * h);
+  }
+  return g;
+}
+
+}  // namespace detail
+
+// False where the midway point is not locally unique and no shift makes it so, or on non-finite data.
+inline bool contactGradient(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const PairContact& c,
+                            const SolverSettings& settings, ContactGradient& gradient) {
+  if (c.status != ContactStatus::CONTACT) return false;
+  const Vec3 X0 = pi.centre + c.midway.offsetFromCentreI, n = c.normal;
+  const double mu = c.midway.mu;
+  const FunctionEval fi = evaluateShapeFunction(si, pi, X0, true), fj = evaluateShapeFunction(sj, pj, X0, true);
+  const Vec3 gi = evaluateShapeFunction(si, pi, c.surfacePointI, false).gradient;
+  const Vec3 gj = evaluateShapeFunction(sj, pj, c.surfacePointJ, false).gradient;
+  const double alpha = dot(c.surfacePointI - X0, n), beta = dot(X0 - c.surfacePointJ, n);
+  const double giN = dot(gi, n), gjN = dot(gj, n), gradINorm = norm(fi.gradient);
+  if (!(std::fabs(giN) > 0.0 && std::fabs(gjN) > 0.0 && gradINorm > 0.0)) return false;
+  // dR*/dR_i = (R*/R_i)^2; a capped radius does not change.
+  const bool cappedI = !(c.curvatureI * settings.curvatureCapFactor * si.volumeEquivalentRadius > 1.0);
+  const bool cappedJ = !(c.curvatureJ * settings.curvatureCapFactor * sj.volumeEquivalentRadius > 1.0);
+  const Vec3 curvatureGradI = cappedI ? Vec3{} : detail::meanCurvatureGradientBody(si, toBody(pi, c.surfacePointI));
+  const Vec3 curvatureGradJ = cappedJ ? Vec3{} : detail::meanCurvatureGradientBody(sj, toBody(pj, c.surfacePointJ));
+  const double weightI = std::pow(c.effectiveRadius / c.radiusI, 2), weightJ = std::pow(c.effectiveRadius / c.radiusJ, 2);
+
+  // A rigid motion (dc, dw) of a particle moves its shape function by dG(X) = -grad G . u(X) and its
+  // gradient by -H u(X) + dw x grad G, with u(X) = dc + dw x (X - centre).
+  struct Motion { Vec3 dc, dw; };
+  auto displacement = [](const Motion& m, const Vec3& centre, const Vec3& X) { return m.dc + cross(m.dw, X - centre); };
+  bool ok = true;
+  auto change = [&](const Motion& mi, const Motion& mj, double& dOverlap, double& dRadius) {
+    const Vec3 ui0 = displacement(mi, pi.centre, X0), uj0 = displacement(mj, pj.centre, X0);
+    const Vec3 dGradI = cross(mi.dw, fi.gradient) - fi.hessian * ui0;
+    const Vec3 dGradJ = cross(mj.dw, fj.gradient) - fj.hessian * uj0;
+    double A[4][4], b[4];
+    for (int k = 0; k < 3; ++k) {
+      for (int l = 0; l < 3; ++l) A[k][l] = fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l];
+      A[k][3] = 2.0 * mu * fj.gradient[k];
+      A[3][k] = fi.gradient[k] - fj.gradient[k];
+      b[k] = -(dGradI[k] + mu * mu * dGradJ[k]);
+    }
+    A[3][3] = 0.0;
+    b[3] = dot(fi.gradient, ui0) - dot(fj.gradient, uj0);
+    double shifted[4][4], rhs[4];
+    std::copy(&A[0][0], &A[0][0] + 16, &shifted[0][0]);
+    std::copy(b, b + 4, rhs);
+    if (!detail::solveLinear<4>(A, b)) {
+      // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
+      // block picks the least-motion X0 (as MidwaySystem::newtonStep does).
+      double scale = 0.0;
+      for (const auto& row : shifted)
+        for (double v : row) scale = std::max(scale, std::fabs(v));
+      for (int k = 0; k < 3; ++k) shifted[k][k] += 1e-9 * scale;
+      std::copy(rhs, rhs + 4, b);
+      if (!detail::solveLinear<4>(shifted, b)) ok = false;
+    }
+    const Vec3 dX{b[0], b[1], b[2]};
+    const Vec3 dGrad = fi.hessian * dX + dGradI;
+    const Vec3 dn = (1.0 / gradINorm) * (dGrad - dot(dGrad, n) * n);
+    const Vec3 uiSurface = displacement(mi, pi.centre, c.surfacePointI);
+    const Vec3 ujSurface = displacement(mj, pj.centre, c.surfacePointJ);
+    const double dAlpha = -(dot(gi, dX + alpha * dn) - dot(gi, uiSurface)) / giN;
+    const double dBeta = (dot(gj, dX - beta * dn) - dot(gj, ujSurface)) / gjN;
+    dOverlap = dAlpha + dBeta;
+    // The surface points move in the world; in each body frame by that minus the body's own motion.
+    const Vec3 dxI = transposeTimes(pi.rotation, dX + dAlpha * n + alpha * dn - uiSurface);
+    const Vec3 dxJ = transposeTimes(pj.rotation, dX - dBeta * n - beta * dn - ujSurface);
+    dRadius = weightI * (-dot(curvatureGradI, dxI) * c.radiusI * c.radiusI) +
+              weightJ * (-dot(curvatureGradJ, dxJ) * c.radiusJ * c.radiusJ);
+  };
+  const Motion still{};
+  RigidGradient& o = gradient.overlap;
+  RigidGradient& r = gradient.effectiveRadius;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e;
+    e[k] = 1.0;
+    change(Motion{e, Vec3{}}, still, o.centreI[k], r.centreI[k]);
+    change(Motion{Vec3{}, e}, still, o.rotationI[k], r.rotationI[k]);
+    change(still, Motion{e, Vec3{}}, o.centreJ[k], r.centreJ[k]);
+    change(still, Motion{Vec3{}, e}, o.rotationJ[k], r.rotationJ[k]);
+  }
+  for (const RigidGradient* g : {&o, &r})
+    ok = ok && isFinite(g->centreI) && isFinite(g->rotationI) && isFinite(g->centreJ) && isFinite(g->rotationJ);
+  return ok;
+}
+
 // ---------------------------------------------------------------- walls
 namespace detail {
 

@@ -31,7 +31,12 @@
               cmb->add_history_offset("sqmidway_reff"); sqmidway_ri, sqmidway_rj:
               the capped local radii R_i, R_j of sidata.i and sidata.j at their
               surface points (wall: R_i, and 0), for rolling_friction
-              cdt/curvature (eq. 9).
+              cdt/curvature (eq. 9); sqmidway_gradient (10 values, pairs with
+              energyConsistent on): a flag, then the force on i and the torques
+              on i and j per unit normal force, -grad(delta + delta/(5R*) R*)
+              (the gradient of the Hertz potential of hertz/curvature divided
+              by F_n), which hertz/curvature applies instead of F_n en at
+              contact_point (flag 0: the plain force).
    Walls: primitive planes and cylinders are detected and solved here, exactly
    (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): the model
    publishes the history name "primitive_wall_resolver", so fix wall/gran
@@ -79,9 +84,11 @@ namespace ContactModels
   class SurfaceModel<SURFACE_SUPERQUADRIC_MIDWAY> : public SurfaceModelBase
   {
     enum { WARM_FLAG = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU };
+    enum { GRADIENT_VALUES = 10 };
     int warm_offset;
     int reff_offset;
     int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
+    int gradient_offset;  // flag (0: none), then force on i and torques on i, j per unit Hertz force
     int history_end;    // pair history values [radius_offset + 2, history_end) belong to the other models
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
@@ -117,7 +124,7 @@ namespace ContactModels
   public:
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
         SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), warned_failure(false), cache(&own_cache),
-        curvatureCapFactor(10.0)
+        curvatureCapFactor(10.0), energyConsistent(true)
     {
       if (!atom->superquadric_flag)
         error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
@@ -133,6 +140,11 @@ namespace ContactModels
       radius_offset = hsetup->add_history_value("sqmidway_ri", "0");
       hsetup->add_history_value("sqmidway_rj", "0");
       cmb->add_history_offset("sqmidway_ri", radius_offset);
+      gradient_offset = hsetup->add_history_value("sqmidway_gradient", "0");
+      for (const char * name : {"sqmidway_fix", "sqmidway_fiy", "sqmidway_fiz", "sqmidway_tix", "sqmidway_tiy",
+                                "sqmidway_tiz", "sqmidway_tjx", "sqmidway_tjy", "sqmidway_tjz"})
+        hsetup->add_history_value(name, "0");
+      cmb->add_history_offset("sqmidway_gradient", gradient_offset);
       cmb->add_history_offset("primitive_wall_resolver", warm_offset);  // a capability flag for fix wall/gran
     }
 
@@ -152,6 +164,7 @@ namespace ContactModels
     inline void registerSettings(Settings & settings)
     {
       settings.registerDoubleSetting("curvatureCapFactor", curvatureCapFactor, 10.0);
+      settings.registerOnOff("energyConsistent", energyConsistent, true);
     }
 
     inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase *)
@@ -207,6 +220,19 @@ namespace ContactModels
       const double sign = iFirst ? -1.0 : 1.0;
       put(sign * c.normal, sidata.en);
       put(c.contactPoint, sidata.contact_point);
+      if (hist) hist[gradient_offset] = 0.0;
+      sqmidway::ContactGradient g;
+      if (energyConsistent && hist && sqmidway::contactGradient(shapeOf(a), poseA, shapeOf(b), poseB, c, solver, g)) {
+        // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n (grad delta + delta/(5 R*) grad R*),
+        // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
+        const double w = c.overlap / (5.0 * c.effectiveRadius);
+        auto combined = [&](const sqmidway::Vec3 & dOverlap, const sqmidway::Vec3 & dRadius) { return -1.0 * (dOverlap + w * dRadius); };
+        const sqmidway::RigidGradient & o = g.overlap, & r = g.effectiveRadius;
+        hist[gradient_offset] = 1.0;
+        put(iFirst ? combined(o.centreI, r.centreI) : combined(o.centreJ, r.centreJ), &hist[gradient_offset + 1]);
+        put(iFirst ? combined(o.rotationI, r.rotationI) : combined(o.rotationJ, r.rotationJ), &hist[gradient_offset + 4]);
+        put(iFirst ? combined(o.rotationJ, r.rotationJ) : combined(o.rotationI, r.rotationI), &hist[gradient_offset + 7]);
+      }
       sidata.deltan = c.overlap;
       sidata.reff = sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
       if (hist) {
@@ -239,7 +265,7 @@ namespace ContactModels
     void separated(SurfacesIntersectData & sidata)
     {
       if (sidata.contact_history)
-        for (int k = radius_offset + 2; k < history_end; ++k) sidata.contact_history[k] = 0.0;
+        for (int k = gradient_offset + GRADIENT_VALUES; k < history_end; ++k) sidata.contact_history[k] = 0.0;
       if (sidata.contact_flags) *sidata.contact_flags = 0;
     }
 
@@ -269,6 +295,7 @@ namespace ContactModels
         sidata.contact_history[reff_offset] = contact ? w.effectiveRadius : radius;
         sidata.contact_history[radius_offset] = radius;
         sidata.contact_history[radius_offset + 1] = 0.0;
+        sidata.contact_history[gradient_offset] = 0.0;  // the deepest point is already the exact gradient
       }
       return contact;
     }
@@ -353,6 +380,7 @@ namespace ContactModels
 
   protected:
     double curvatureCapFactor;
+    bool energyConsistent;
   };
 }
 }

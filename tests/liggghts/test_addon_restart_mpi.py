@@ -193,18 +193,19 @@ def test_collision_across_periodic_boundary_equals_interior_collision(liggghts, 
 # ---------------------------------------------------------------------------------------------------------------
 
 A, C, ANGLE, V = 0.002, 0.004, 30.0, 0.5
-MODELS = {"stock": STOCK, "stock hertz + midway": STOCK_HERTZ_ON_MIDWAY, "add-on": ADDON}
+PLAIN = ADDON + " energyConsistent off"
+MODELS = {"stock": STOCK, "stock hertz + midway": STOCK_HERTZ_ON_MIDWAY, "add-on, plain force": PLAIN, "add-on": ADDON}
 # Measured dE/E (translational + rotational) with this deck, each body at 0.5 m/s, 1 ms simulated:
 #                    n = 2, dt 1e-5 / 1e-6 / 1e-7              n = 4
 #   stock            -1.5415e-2 / -1.5401e-2 / -1.5401e-2      -8.171e-3 / -8.225e-3 / -8.224e-3
 #   hertz + midway   -1.5415e-2 / -1.5401e-2 / -1.5401e-2      -8.171e-3 / -8.225e-3 / -8.225e-3
-#   add-on           -1.0903e-2 / -1.0965e-2 / -1.0965e-2      -1.1490e-2 / -1.1543e-2 / -1.1543e-2
-# (`tangential off` gives the add-on's numbers to all digits.) The loss does not shrink with dt: it is not
-# integration error. Stock `hertz` on the midway surface reproduces stock's loss to 1e-7, so the common
-# midway-point geometry (overlap measured along the normal through the midway point, not the support-function
-# depth) does not derive from a potential; `hertz/curvature` also lets R* follow the orientation, with no
-# dU/dR* term in the force, which changes the loss again.
-ADDON_MEASURED = {(2, 1e-5): -1.0903e-2, (2, 1e-6): -1.0965e-2, (4, 1e-5): -1.1490e-2, (4, 1e-6): -1.1543e-2}
+#   add-on, plain    -1.0903e-2 / -1.0965e-2 / -1.0965e-2      -1.1490e-2 / -1.1543e-2 / -1.1543e-2
+#   add-on           +6.5e-5 / +1.4e-7                         +5.3e-5 / +1.3e-7
+# The plain force (F_n along the midway normal at the contact point, energyConsistent off) loses energy
+# whatever dt: it is not the gradient of a potential. The add-on's default applies minus the gradient of
+# the Hertz potential U(delta, R*) (surface superquadric/midway energyConsistent on): the error is then
+# time integration error, which falls with dt^2.
+PLAIN_MEASURED = {(2, 1e-5): -1.0903e-2, (2, 1e-6): -1.0965e-2, (4, 1e-5): -1.1490e-2, (4, 1e-6): -1.1543e-2}
 
 
 def support_half_height(n, angle_deg=ANGLE):
@@ -239,12 +240,11 @@ def test_oblique_undamped_frictionless_collision_energy_change_is_recorded(liggg
         print(f"  {name:<22} {table[name, 1e-5][0]:+.5e}     {table[name, 1e-6][0]:+.5e}     "
               f"{table[name, 1e-6][1]:.4f}")
     for dt in (1e-5, 1e-6):
-        de = table["add-on", dt][0]
-        measured = ADDON_MEASURED[n, dt]
-        assert de < 0, "no energy is created"
-        assert abs(de) < 1.5 * abs(measured) + 1e-4, f"dE/E = {de:.4e}, recorded {measured:.4e}"
-        assert de == pytest.approx(measured, abs=2e-4), f"dE/E = {de:.4e}, recorded {measured:.4e}"
-        # stock hertz on the midway surface gives stock's number: the loss is the midway geometry's
+        plain, measured = table["add-on, plain force", dt][0], PLAIN_MEASURED[n, dt]
+        assert plain == pytest.approx(measured, abs=2e-4), f"dE/E = {plain:.4e}, recorded {measured:.4e}"
+        # stock hertz on the midway surface gives stock's number: the loss is the plain force's geometry
         assert table["stock hertz + midway", dt][0] == pytest.approx(table["stock", dt][0], abs=1e-5)
-    # measured dt dependence: 6.2e-5 (n = 2), 5.3e-5 (n = 4) between dt 1e-5 and 1e-6
+    # energy-consistent: below the 1e-3 target, and integration error only (falls with dt)
+    assert abs(table["add-on", 1e-5][0]) < 2e-4
+    assert abs(table["add-on", 1e-6][0]) < 1e-6
     assert abs(table["add-on", 1e-5][0] - table["add-on", 1e-6][0]) < 2e-4
