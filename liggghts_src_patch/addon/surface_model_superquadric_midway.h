@@ -222,7 +222,9 @@ namespace ContactModels
       put(c.contactPoint, sidata.contact_point);
       if (hist) hist[gradient_offset] = 0.0;
       sqmidway::ContactGradient g;
-      if (energyConsistent && hist && sqmidway::contactGradient(shapeOf(a), poseA, shapeOf(b), poseB, c, solver, g)) {
+      // Two spheres: the plain force along the centre line is already the exact gradient.
+      const bool spheres = shapeOf(a).path == sqmidway::ShapePath::SPHERE && shapeOf(b).path == sqmidway::ShapePath::SPHERE;
+      if (energyConsistent && hist && !spheres && sqmidway::contactGradient(shapeOf(a), poseA, shapeOf(b), poseB, c, solver, g)) {
         // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n (grad delta + delta/(5 R*) grad R*),
         // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
         const double w = c.overlap / (5.0 * c.effectiveRadius);
