@@ -16,12 +16,12 @@ SUMMARY_KEYS = ["model", "particles", "revolutions", "rpm", "sigma", "mixing_rat
 def test_short_demo_writes_finite_summary(tmp_path):
     out = tmp_path / "demo"
     proc = subprocess.run(
-        ["sh", "mk/demo.sh", str(out), "-var", "N", "80", "-var", "revolutions", "0.5",
+        ["sh", "mk/demo.sh", str(out), "-var", "N", "80", "-var", "revolutions", "1",
          "-var", "fill_time", "0.15", "-var", "settle_time", "0.05", "-var", "dump_every_s", "0.02"],
         cwd=REPO, env=dict(mpi_env(), PYTHON=sys.executable), capture_output=True, text=True,
         errors="replace", timeout=900)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    assert "rotate: 0.5 revolutions at 40 rpm" in proc.stdout, "progress lines reach the terminal"
+    assert "rotate: 1 revolutions at 40 rpm" in proc.stdout, "progress lines reach the terminal"
     for name in ["lacey.csv", "lacey.png", "snapshots.png", "energy.png", "summary.json"]:
         assert (out / name).stat().st_size > 0, name
     summary = json.loads((out / "summary.json").read_text())
@@ -30,7 +30,7 @@ def test_short_demo_writes_finite_summary(tmp_path):
     assert summary["rpm"] == 40 and summary["sigma"] == 1.5
     numbers = [summary[key] for key in SUMMARY_KEYS[2:] if key != "mixing_rate_ci95"] + summary["mixing_rate_ci95"]
     assert all(math.isfinite(value) for value in numbers), summary
-    assert summary["revolutions"] == pytest.approx(0.5, abs=0.02)
+    assert summary["revolutions"] == pytest.approx(1.0, abs=0.02)
     low, high = summary["mixing_rate_ci95"]
     assert low <= summary["mixing_rate_per_s"] <= high
 
