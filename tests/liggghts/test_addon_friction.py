@@ -375,15 +375,16 @@ def restart_difference(liggghts, tmp_path, **damping):
     return float(((a - b).abs().max() / a.abs().max().replace(0.0, 1.0)).max())
 
 
-@pytest.mark.parametrize("Cn,Ct", [
-    (0.0, 0.0),
-    (0.0, 0.3),
-    pytest.param(0.3, 0.3, marks=pytest.mark.xfail(strict=True, reason=(
-        "known LIGGGHTS effect (as in test_addon_restart_mpi.py): the `run` setup after read_restart recomputes the "
-        "forces with full-step instead of half-step velocities, so the normal damping force differs; measured "
-        "1.0e-06 relative with C_n = 0.3 (the same with C_t = 0, bit-identical with C_n = 0)"))),
+@pytest.mark.parametrize("Cn,Ct,exact_restart", [
+    (0.0, 0.0, 0),
+    (0.0, 0.3, 0),
+    # With C_n > 0 LIGGGHTS's `run` setup recomputes the normal damping with the full-step velocity (1.0e-6
+    # relative without fix restart/forces, see test_addon_restart_mpi.py); fix restart/forces restores the
+    # stored forces of the restart step.
+    (0.3, 0.3, 1),
 ])
-def test_restart_mid_sliding_rolling_contact_continues_within_1e_10(liggghts, tmp_path, Cn, Ct):
-    diff = restart_difference(liggghts, tmp_path, Cn=Cn, Ct=Ct)
-    print(f"\nC_n = {Cn}, C_t = {Ct}: restarted vs uninterrupted, max relative difference {diff:.1e}")
+def test_restart_mid_sliding_rolling_contact_continues_within_1e_10(liggghts, tmp_path, Cn, Ct, exact_restart):
+    diff = restart_difference(liggghts, tmp_path, Cn=Cn, Ct=Ct, exact_restart=exact_restart)
+    print(f"\nC_n = {Cn}, C_t = {Ct}, fix restart/forces {exact_restart}: restarted vs uninterrupted, "
+          f"max relative difference {diff:.1e}")
     assert diff <= 1e-10
