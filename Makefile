@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study test test-cpp smoke bench-build bench-contact bench-stability clean distclean
+.PHONY: all deps liggghts demo study test test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -62,6 +62,8 @@ study: liggghts
 # build/bench/contact_bench compiles stock's solver from the unpacked LIGGGHTS tree, never from git.
 #   make bench-contact     error against cost  -> docs/bench/contact_pareto.{csv,png}
 #   make bench-stability   stability map       -> docs/bench/stability_map.csv, stability_*.png
+#   make bench-timestep    largest stable dt / Rayleigh time, collisions and a settling bed, in LIGGGHTS
+#                          -> docs/bench/timestep_stability.{csv,png} (docs/bench/timestep_stability.md)
 # BENCH_ARGS=--quick runs a smoke-test size; other arguments: python tests/bench/<script>.py --help.
 BENCH_ARGS ?=
 # (no `deps` prerequisite: it only needs mpicxx and the venv, which `make deps` installs once)
@@ -73,6 +75,9 @@ bench-contact: bench-build
 
 bench-stability: bench-build
 	$(PYTHON) tests/bench/stability_map.py $(BENCH_ARGS)
+
+bench-timestep: liggghts
+	$(PYTHON) tests/bench/timestep_stability.py $(BENCH_ARGS)
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts
