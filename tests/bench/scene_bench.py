@@ -1,14 +1,21 @@
 """Time per particle-step of whole scenes, stock against the add-on, measured side by side.
 
-    .venv/bin/python tests/bench/scene_bench.py [--np 1 2] [--sigma 0.5 1 1.5 3] [--N 1000] [--repeats 1]
-                                                [--csv docs/bench/scene_bench.csv]
+    .venv/bin/python tests/bench/scene_bench.py [--scene packing|drum] [--np 1 2] [--sigma 0.5 1 1.5 3]
+                                                [--N 1000] [--repeats 1] [--csv docs/bench/scene_bench_<scene>.csv]
 
-Scene: inputs/in.packing (pour N spheroids into a box periodic sideways, settle them on a floor),
-with short fill and settle times. The settle stage (the last `run`, all N particles in a bed) is
-timed from LIGGGHTS's own "Loop time" line and its Pair / Neigh / Comm / Other breakdown. Models:
-`sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`. The runs
-of one repeat are interleaved, so that a slow spell on this shared machine hits all models alike;
-ratios are taken per repeat and their median printed. A script that prints numbers, not a test.
+Scenes (the timed stage is the last `run`; LIGGGHTS's own "Loop time" line and its Pair / Neigh /
+Comm / Other breakdown):
+- packing: inputs/in.packing, pour N spheroids into a box periodic sideways and settle them on a
+  floor, with short fill and settle times; the settle stage is timed. The box width grows as
+  sqrt(N / 1000) from 3 cm, so the bed is as deep at any N.
+- drum: inputs/in.drum_periodic in the D = 100 mm, L = 20 mm periodic slice (meshes/
+  drum_D100_L20_shell.stl), E = 10 MPa so that the preparation stays short. Per model and sigma
+  a bed is filled and settled once (untimed, cached under build/bench/scene_drum/); each timed run
+  restarts from it and rotates the drum for --rotate seconds at 30 rpm.
+Models: `sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`.
+The runs of one repeat are interleaved, so that a slow spell on this shared machine hits all
+models alike; ratios are taken per repeat and their median printed, with the targets of the
+tracker issue. A script that prints numbers, not a test.
 """
 from __future__ import annotations
 
@@ -25,47 +32,120 @@ import pandas as pd
 
 REPO = Path(__file__).resolve().parents[2]
 LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
+DRUM_CACHE = REPO / "build" / "bench" / "scene_drum"
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SECTION = re.compile(r"^(Pair|Neigh|Comm|Outpt|Other|Modify)\s+time \(%\) = ([0-9.eE+-]+)", re.M)
+DRUM = dict(D=0.1, L=0.02, mesh=REPO / "meshes" / "drum_D100_L20_shell.stl", E=1e7, rpm=30)
+# Targets of the tracker issue "Speed against accuracy, stability where methods fail, add-on against stock".
+TARGET_SPHERE_RATIO = 1.2       # add-on sigma 1 / stock atom_style sphere, at most
+TARGET_ELLIPSOID_RATIO = 0.5    # add-on / stock superquadric at sigma != 1, at most
+TARGET_SPEEDUP = 1.8            # np 1 -> np 2, at least, at 10,000 particles
+SPEEDUP_TARGET_N = 10000
 
 
-def run_scene(model: str, sigma: float, n_particles: int, np_: int, fill: float, settle: float) -> dict:
+def run_deck(deck: str, variables: dict, np_: int, cwd: str) -> str:
+    """Run inputs/<deck> on np_ ranks; exit with LIGGGHTS's output if it fails, else return stdout."""
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    with tempfile.TemporaryDirectory() as out:
-        variables = dict(model=model, sigma=sigma, N=n_particles, root=REPO, out=out,
-                         fill_time=fill, settle_time=settle, thermo_every=100000)
-        cmd = ["mpirun", "-np", str(np_), str(LIGGGHTS), "-in", str(REPO / "inputs" / "in.packing"),
-               "-log", str(Path(out) / "log.liggghts")]
-        for name, value in variables.items():
-            cmd += ["-var", name, str(value)]
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=out, timeout=7200)
+    cmd = ["mpirun", "-np", str(np_), str(LIGGGHTS), "-in", str(REPO / "inputs" / deck),
+           "-log", str(Path(cwd) / "log.liggghts")]
+    for name, value in dict(root=REPO, thermo_every=100000, **variables).items():
+        cmd += ["-var", name, str(value)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, errors="replace", env=env, cwd=cwd, timeout=7200)
     if proc.returncode != 0:
-        sys.exit(f"{model} sigma {sigma} np {np_} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
-    loops = LOOP.findall(proc.stdout)
+        sys.exit(f"{deck} {variables} np {np_} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
+    return proc.stdout
+
+
+def prepared_drum(model: str, sigma: float, args) -> Path:
+    """The directory holding a settled drum bed for this model and sigma (filled once, then reused)."""
+    out = DRUM_CACHE / f"{model}_sigma{sigma:g}_N{args.N}_dt{args.dt_fraction:g}"
+    if not (out / "settled.restart").exists():
+        out.mkdir(parents=True, exist_ok=True)
+        print(f"  preparing the drum bed {out.name} (untimed)", flush=True)
+        # the deck always ends with the rotate stage; 1e-9 revolutions make it one step (0 divides by 0)
+        run_deck("in.drum_periodic", dict(DRUM, model=model, sigma=sigma, N=args.N, out=out,
+                                          dt_fraction=args.dt_fraction, fill_time=args.fill,
+                                          settle_time=args.settle, revolutions=1e-9), 1, str(out))
+    return out
+
+
+def run_scene(scene: str, model: str, sigma: float, np_: int, args) -> dict:
+    with tempfile.TemporaryDirectory() as scratch:
+        if scene == "packing":
+            width = 0.03 * (args.N / 1000) ** 0.5
+            stdout = run_deck("in.packing", dict(model=model, sigma=sigma, N=args.N, W=width, out=scratch,
+                                                 dt_fraction=args.dt_fraction, fill_time=args.fill,
+                                                 settle_time=args.settle), np_, scratch)
+        else:
+            bed = prepared_drum(model, sigma, args)
+            # a rotation of --rotate seconds from the settled bed; its only dump is the first frame
+            stdout = run_deck("in.drum_periodic", dict(
+                DRUM, model=model, sigma=sigma, start="rotate", out=bed, dt_fraction=args.dt_fraction,
+                revolutions=args.rotate * DRUM["rpm"] / 60.0, dump_every_s=1e3), np_, scratch)
+    loops = LOOP.findall(stdout)
     if not loops:
-        sys.exit(f"{model} sigma {sigma}: no 'Loop time' line in the output")
-    seconds, _, steps, atoms = loops[-1]  # the settle stage
-    tail = proc.stdout[proc.stdout.rfind("Loop time of"):]
+        sys.exit(f"{scene} {model} sigma {sigma}: no 'Loop time' line in the output")
+    seconds, _, steps, atoms = loops[-1]  # the timed stage
+    tail = stdout[stdout.rfind("Loop time of"):]
     sections = {name.lower(): float(value) for name, value in SECTION.findall(tail)}
     particle_steps = int(steps) * int(atoms)
-    row = dict(model=model, sigma=sigma, np=np_, atoms=int(atoms), steps=int(steps), loop_s=float(seconds),
-               us_per_particle_step=1e6 * float(seconds) / particle_steps * np_)
+    row = dict(scene=scene, model=model, sigma=sigma, np=np_, atoms=int(atoms), steps=int(steps),
+               loop_s=float(seconds), us_per_particle_step=1e6 * float(seconds) / particle_steps * np_)
     for name in ("pair", "neigh", "comm", "other"):
         row[f"{name}_fraction"] = sections.get(name, float("nan")) / float(seconds)
     return row
 
 
+def verdict(value: float, target: float, at_most: bool) -> str:
+    met = value <= target if at_most else value >= target
+    return f"{value:.2f} (target {'<=' if at_most else '>='} {target:g}: {'met' if met else 'NOT met'})"
+
+
+def report(table: pd.DataFrame, args) -> None:
+    cost = table.pivot_table(index=["repeat", "np", "sigma"], columns="model", values="us_per_particle_step")
+    print(f"\nmedian ratios over {args.repeats} repeat(s), {args.scene}, N = {args.N} (CSV: {args.csv}):")
+    for (np_, sigma), group in cost.groupby(level=["np", "sigma"]):
+        parts = []
+        if {"addon", "stock"} <= set(group.columns):
+            ratio = statistics.median(group["addon"] / group["stock"])
+            parts.append(f"addon/stock {verdict(ratio, TARGET_ELLIPSOID_RATIO, True) if sigma != 1.0 else f'{ratio:.2f}'}")
+        if sigma == 1.0 and "sphere" in group.columns:
+            if "addon" in group.columns:
+                parts.append(f"addon/sphere {verdict(statistics.median(group['addon'] / group['sphere']), TARGET_SPHERE_RATIO, True)}")
+            if "stock" in group.columns:
+                parts.append(f"stock/sphere {statistics.median(group['stock'] / group['sphere']):.2f}")
+        print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
+    if len(args.np) > 1 and 1 in args.np:
+        # per particle-step, since the ranks may insert a different number of particles
+        wall = table.assign(wall=table.loop_s / (table.atoms * table.steps)).pivot_table(
+            index=["repeat", "model", "sigma"], columns="np", values="wall")
+        for other in (p for p in args.np if p != 1):
+            speedup = (wall[1] / wall[other]).groupby(level=["model", "sigma"]).median()
+            # the target concerns 10,000 particles; smaller scenes only show the trend
+            show = (lambda v: verdict(v, TARGET_SPEEDUP, False)) if other == 2 and args.N >= SPEEDUP_TARGET_N \
+                else (lambda v: f"{v:.2f}")
+            print(f"  speed-up np 1 -> np {other}: " + ", ".join(f"{m} {s:g}: {show(v)}" for (m, s), v in speedup.items()))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scene", choices=["packing", "drum"], default="packing")
     parser.add_argument("--np", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--sigma", type=float, nargs="+", default=[0.5, 1.0, 1.5, 3.0])
     parser.add_argument("--models", nargs="+", default=["sphere", "stock", "addon"])
     parser.add_argument("--N", type=int, default=1000)
-    parser.add_argument("--fill", type=float, default=0.15, help="fill time (s)")
-    parser.add_argument("--settle", type=float, default=0.05, help="settle time (s), the timed stage")
+    parser.add_argument("--dt-fraction", type=float, default=0.1, help="dt / Rayleigh time, every stage")
+    parser.add_argument("--fill", type=float, default=None, help="fill time (s); packing 0.15, drum 0.4")
+    parser.add_argument("--settle", type=float, default=None,
+                        help="settle time (s): packing 0.05 (the timed stage), drum 0.1 (preparation)")
+    parser.add_argument("--rotate", type=float, default=0.02, help="drum: rotation time (s), the timed stage")
     parser.add_argument("--repeats", type=int, default=1)
-    parser.add_argument("--csv", type=Path, default=REPO / "docs" / "bench" / "scene_bench.csv")
+    parser.add_argument("--csv", type=Path, default=None, help="default docs/bench/scene_bench_<scene>.csv")
     args = parser.parse_args()
+    packing = args.scene == "packing"
+    args.fill = args.fill if args.fill is not None else (0.15 if packing else 0.4)
+    args.settle = args.settle if args.settle is not None else (0.05 if packing else 0.1)
+    args.csv = args.csv or REPO / "docs" / "bench" / f"scene_bench_{args.scene}.csv"
     if not LIGGGHTS.exists():
         sys.exit(f"{LIGGGHTS} is missing: run `make liggghts` first")
 
@@ -73,32 +153,17 @@ def main() -> None:
     rows = []
     for repeat in range(args.repeats):
         for model, sigma, np_ in jobs:
-            row = run_scene(model, sigma, args.N, np_, args.fill, args.settle)
+            row = run_scene(args.scene, model, sigma, np_, args)
             row["repeat"] = repeat
             rows.append(row)
-            print(f"  {model:6s} sigma {sigma:4.2f} np {np_}: {row['us_per_particle_step']:.3f} us per particle-step "
-                  f"(pair {row['pair_fraction']:.0%}, neigh {row['neigh_fraction']:.0%}, "
-                  f"comm {row['comm_fraction']:.0%}, other {row['other_fraction']:.0%})", flush=True)
+            print(f"  {model:6s} sigma {sigma:4.2f} np {np_}: {row['us_per_particle_step']:.3f} us per particle-step, "
+                  f"{row['atoms']} atoms, {row['steps']} steps (pair {row['pair_fraction']:.0%}, "
+                  f"neigh {row['neigh_fraction']:.0%}, comm {row['comm_fraction']:.0%}, "
+                  f"other {row['other_fraction']:.0%})", flush=True)
     table = pd.DataFrame(rows)
     args.csv.parent.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.csv, index=False)
-
-    cost = table.pivot_table(index=["repeat", "np", "sigma"], columns="model", values="us_per_particle_step")
-    print(f"\nmedian ratios over {args.repeats} repeat(s), N = {args.N} (CSV: {args.csv}):")
-    for (np_, sigma), group in cost.groupby(level=["np", "sigma"]):
-        parts = []
-        if {"addon", "stock"} <= set(group.columns):
-            parts.append(f"addon/stock {statistics.median(group['addon'] / group['stock']):.2f}")
-        if sigma == 1.0 and "sphere" in group.columns:
-            for model in ("addon", "stock"):
-                if model in group.columns:
-                    parts.append(f"{model}/sphere {statistics.median(group[model] / group['sphere']):.2f}")
-        print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
-    if len(args.np) > 1 and 1 in args.np:
-        wall = table.assign(wall=table.loop_s).pivot_table(index=["repeat", "model", "sigma"], columns="np", values="wall")
-        for other in (p for p in args.np if p != 1):
-            speedup = (wall[1] / wall[other]).groupby(level=["model", "sigma"]).median()
-            print(f"  speed-up np 1 -> np {other}: " + ", ".join(f"{m} {s:g}: {v:.2f}" for (m, s), v in speedup.items()))
+    report(table, args)
 
 
 if __name__ == "__main__":
