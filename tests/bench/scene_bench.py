@@ -114,7 +114,8 @@ def report(table: pd.DataFrame, args) -> None:
                 parts.append(f"addon/sphere {verdict(statistics.median(group['addon'] / group['sphere']), TARGET_SPHERE_RATIO, True)}")
             if "stock" in group.columns:
                 parts.append(f"stock/sphere {statistics.median(group['stock'] / group['sphere']):.2f}")
-        print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
+        if parts:
+            print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
     if len(args.np) > 1 and 1 in args.np:
         # per particle-step, since the ranks may insert a different number of particles
         wall = table.assign(wall=table.loop_s / (table.atoms * table.steps)).pivot_table(
