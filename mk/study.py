@@ -137,8 +137,11 @@ def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
                 final_lacey=float(lacey["lacey"].iloc[-1]))
 
 
-def run_job(job: Job, scale: str, np_ranks: int) -> None:
-    job_dir = REPO / "results" / "study" / scale / job.name
+def run_job(job: Job, scale: str, np_ranks: int, folder: Path | None = None, analyse_job=None) -> None:
+    """Run one job unless its result.json exists. ``folder`` (default results/study/<scale>) holds the
+    job directories; ``analyse_job(job, job_dir, wall_time) -> dict`` (default :func:`analyse`) makes
+    the result (mk/ablation.py passes its own)."""
+    job_dir = (folder or REPO / "results" / "study" / scale) / job.name
     done = job_dir / "result.json"
     if done.exists():
         print(f"study: {job.name}: done, skipped")
@@ -146,7 +149,7 @@ def run_job(job: Job, scale: str, np_ranks: int) -> None:
     job_dir.mkdir(parents=True, exist_ok=True)
     print(f"study: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
     wall_time = run_deck(job, job_dir, np_ranks)
-    done.write_text(json.dumps(analyse(job, job_dir, wall_time), indent=2))
+    done.write_text(json.dumps((analyse_job or analyse)(job, job_dir, wall_time), indent=2))
     print(f"study: {job.name}: finished in {wall_time:.0f} s", flush=True)
 
 

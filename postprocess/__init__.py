@@ -12,6 +12,7 @@ from .energy import KineticEnergy, mean_over_window
 from .lacey import LaceyIndex, SpeciesSelection, lacey_index, lacey_versus_cell_size
 from .mixing_rate import MixingRate, MixingRateFit
 from .packing import PackingFraction
+from .repose import ReposeAngle, mean_ci95
 from .readers import Frame, read_frames, read_text_dump, read_vtk_dump
 from .velocity import VelocityField
 
@@ -19,5 +20,5 @@ __all__ = [
     "Frame", "read_frames", "read_text_dump", "read_vtk_dump",
     "LaceyIndex", "SpeciesSelection", "lacey_index", "lacey_versus_cell_size",
     "MixingRate", "MixingRateFit", "KineticEnergy", "mean_over_window",
-    "VelocityField", "PackingFraction",
+    "VelocityField", "PackingFraction", "ReposeAngle", "mean_ci95",
 ]

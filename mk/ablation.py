@@ -1,0 +1,290 @@
+"""Ablation and model reduction on the demo drum, as a resumable job list (``make ablation``).
+
+    python mk/ablation.py list
+    python mk/ablation.py run       [--np 1] [--only NAME ...]     (runs what is not finished, then aggregates)
+    python mk/ablation.py run-one   --index K [--np 1]
+    python mk/ablation.py aggregate
+
+The demo drum (mk/demo.sh: 300 spheroids sigma = 1.5, D = 100 mm periodic slice L = 20 mm, E = 5 MPa,
+40 rpm), shortened to 2 revolutions (3 s; the erf fit of eq. 11 still sees the curve rise to its
+plateau). Two families:
+
+* ``ablation``: the add-on model with one sub-model swapped to stock (surface, normal, tangential,
+  rolling; inputs/lib/model_abl_*.in), plus all add-on and all stock. hertz/curvature needs
+  surface superquadric/midway, so the stock-surface variant also has stock hertz (and
+  rollingEffectiveRadius on, which cdt/curvature needs with the stock surface).
+* ``reduction``: the all add-on run (the reference) with one reduction each: E 10 MPa / 100 MPa / 1 GPa
+  at their own Rayleigh dt, slice length (L = 10 mm with 150 particles, and L = 40 mm with 600), particle
+  count (150 particles of 2^(1/3) x the size: same fill), the analytic drum (primitive zcylinder)
+  instead of the STL mesh, the sphere paths (sigma = 1: add-on atom style superquadric/midway, whose
+  spheres are solved in closed form; stock atom_style sphere with the add-on's friction laws) and the
+  ellipsoid path (n = 2.001 forces the add-on's general superquadric path, a negligible change of shape).
+
+Each job runs through mk/study.py's machinery (run_deck, analyse, run_job: a job is done when its
+result.json exists; a job whose bed is settled resumes at the rotate stage). Results go to
+results/ablation/<job>/; ``aggregate`` writes docs/ablation_results.csv,
+docs/model_reduction_results.csv and docs/model_reduction_accuracy_vs_time.png.
+Metrics per job: R_m with its 95 % interval (erf fit, I0 and If free), the dynamic angle of repose
+(postprocess.repose) and the translational / rotational kinetic-energy means over t >= T_STEADY
+(Student-t 95 % intervals over the frames), the job's CPU time (LIGGGHTS and mpirun, user + sys:
+robust against the other load of a shared machine) and wall times.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import resource
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import study  # noqa: E402  (mk/study.py: run_deck, analyse, run_job)
+
+from postprocess.energy import KineticEnergy  # noqa: E402
+from postprocess.readers import read_frames  # noqa: E402
+from postprocess.repose import ReposeAngle, mean_ci95  # noqa: E402
+
+REPO = study.REPO
+RESULTS = REPO / "results" / "ablation"
+DOCS = REPO / "docs"
+T_STEADY = 0.75  # s after the start of rotation (half a revolution at 40 rpm) before the means start
+
+# mk/demo.sh's drum, 2 revolutions instead of 3
+BASE = dict(model="addon", N=300, r_eq=0.002, sigma=1.5, n=2, D=0.1, L=0.02, E=5e6, rpm=40, revolutions=2,
+            fill_time=0.4, settle_time=0.2, dump_every_s=0.05, thermo_every=20000)
+REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction's reference
+
+
+@dataclass(frozen=True)
+class AblationJob(study.Job):
+    label: str = ""
+    what: str = ""
+
+    @property
+    def name(self) -> str:
+        return self.label
+
+
+def job(family: str, label: str, what: str, **changes) -> AblationJob:
+    return AblationJob(family, "in.drum_periodic", dict(BASE, **changes), label=label, what=what)
+
+
+def jobs() -> list[AblationJob]:
+    """In run order: the ablation set first, the cheap reductions next, the dear ones last."""
+    coarse = round(0.002 * 2 ** (1 / 3), 6)
+    return [
+        job("ablation", REFERENCE, "all add-on (reference)"),
+        job("ablation", "stock_surface", "surface stock (needs stock hertz too)", model="abl_surface"),
+        job("ablation", "stock_normal", "normal stock (hertz)", model="abl_normal"),
+        job("ablation", "stock_tangential", "tangential stock (history)", model="abl_tangential"),
+        job("ablation", "stock_rolling", "rolling stock (cdt)", model="abl_rolling"),
+        job("ablation", "stock", "all stock", model="stock"),
+        job("reduction", "E1e7", "E = 10 MPa", E=1e7),
+        job("reduction", "L0.01", "slice L = 10 mm (150 particles)", L=0.01, N=150),
+        job("reduction", "N150", "150 particles of 1.26 x size", N=150, r_eq=coarse),
+        job("reduction", "primitive", "analytic drum (zcylinder)", drum_wall="primitive"),
+        job("reduction", "sphere_midway", "spheres, add-on sphere path", sigma=1.0),
+        job("reduction", "sphere_granular", "spheres, atom_style sphere", sigma=1.0, model="sphere_addon"),
+        job("reduction", "general_path", "n = 2.001 (no ellipsoid path)", n=2.001),
+        job("reduction", "L0.04", "slice L = 40 mm (600 particles)", L=0.04, N=600),
+        job("reduction", "E1e8", "E = 100 MPa", E=1e8),
+        job("reduction", "E1e9", "E = 1 GPa (paper; ~14x the reference's cost)", E=1e9),
+    ]
+
+
+def children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def loop_times(log: Path) -> list[float]:
+    """Wall seconds of every `run` in a LIGGGHTS log (the last one is the rotate stage)."""
+    if not log.exists():
+        return []
+    return [float(x) for x in re.findall(r"^Loop time of ([0-9.eE+-]+) on", log.read_text(), re.M)]
+
+
+def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
+    """Dynamic angle of repose and kinetic-energy means (with 95 % intervals) over t >= t_steady."""
+    steady = [frame for frame in frames if frame.step * dt >= t_steady - 1e-12]
+    if len(steady) < 2:
+        raise ValueError(f"fewer than 2 frames after t = {t_steady} s")
+    result = {"steady_frames": len(steady)}
+    angles = ReposeAngle(steady, axis="z", dt=dt).run().results
+    for key, values in (("repose_deg", angles["angle_deg"]),):
+        result[key], result[f"{key}_low"], result[f"{key}_high"] = mean_ci95(values)
+    energies = KineticEnergy(steady, dt=dt).run().results
+    for key, column in (("ke_trans_J", "translational"), ("ke_rot_J", "rotational")):
+        result[key], result[f"{key}_low"], result[f"{key}_high"] = mean_ci95(energies[column])
+    return result
+
+
+class Analyser:
+    """study.run_job's analyse hook: study.analyse (R_m) plus the scene metrics and the cost."""
+
+    def __init__(self):
+        self.cpu_start = children_cpu()
+        self.resumed = False
+
+    def __call__(self, job: AblationJob, job_dir: Path, wall_time: float) -> dict:
+        result = study.analyse(job, job_dir, wall_time)
+        frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
+        dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+        loops = loop_times(job_dir / "log.liggghts")
+        result.update(scene_metrics(frames, dt), family=job.study, what=job.what, dt=dt,
+                      cpu_time_s=children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
+                      rotate_loop_s=loops[-1] if loops else float("nan"), load_average_1min=os.getloadavg()[0])
+        return result
+
+
+def run_one(item: AblationJob, np_ranks: int) -> None:
+    analyser = Analyser()
+    analyser.resumed = (RESULTS / item.name / "settled.restart").exists()
+    study.run_job(item, "demo", np_ranks, folder=RESULTS, analyse_job=analyser)
+
+
+# ---------------------------------------------------------------- aggregate
+
+METRICS = [("mixing_rate_per_s", "ci95_low", "ci95_high", "R_m"),
+           ("repose_deg", "repose_deg_low", "repose_deg_high", "repose"),
+           ("ke_trans_J", "ke_trans_J_low", "ke_trans_J_high", "E_t"),
+           ("ke_rot_J", "ke_rot_J_low", "ke_rot_J_high", "E_r")]
+
+
+def compare(table, reference: dict):
+    """Adds, per metric, the change against the reference row, its relative value, the 95 % half-width
+    of the change (half-widths added in quadrature) and whether it exceeds it; and the whole-scene error:
+    the RMS of the relative changes, with its propagated 95 % half-width."""
+    table = table.copy()
+    squares, variances = 0.0, 0.0
+    for value, low, high, short in METRICS:
+        half = (table[high] - table[low]) / 2
+        ref_half = (reference[high] - reference[low]) / 2
+        delta = table[value] - reference[value]
+        table[f"d_{short}"] = delta
+        table[f"d_{short}_rel"] = delta / abs(reference[value])
+        table[f"d_{short}_ci95"] = np.sqrt(half**2 + ref_half**2)
+        table[f"d_{short}_significant"] = delta.abs() > table[f"d_{short}_ci95"]
+        squares = squares + table[f"d_{short}_rel"] ** 2
+        variances = variances + (table[f"d_{short}_rel"] * table[f"d_{short}_ci95"] / abs(reference[value])) ** 2
+    count = len(METRICS)
+    table["scene_error"] = np.sqrt(squares / count)
+    rms = table["scene_error"].where(table["scene_error"] > 0, np.nan)
+    table["scene_error_ci95"] = (np.sqrt(variances) / (count * rms)).fillna(
+        np.sqrt(sum((table[f"d_{s}_ci95"] / abs(reference[v])) ** 2 for v, _, _, s in METRICS) / count))
+    table["speedup"] = reference["cpu_time_s"] / table["cpu_time_s"]
+    return table
+
+
+def plot(table, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5.2))
+    for _, row in table.iterrows():
+        colour = "k" if row["name"] == REFERENCE else ("C0" if row["family"] == "reduction" else "C1")
+        left.errorbar(row["cpu_time_s"], 100 * row["scene_error"], yerr=100 * row["scene_error_ci95"],
+                      fmt="o", color=colour, capsize=3)
+        left.annotate(row["name"], (row["cpu_time_s"], 100 * row["scene_error"]), textcoords="offset points",
+                      xytext=(4, 4), fontsize=8)
+    left.set_xscale("log")
+    left.set_xlabel("CPU time of the job, np 1 (s)")
+    left.set_ylabel("whole-scene error against the all add-on run (%)\nRMS of the relative changes of "
+                    "R_m, repose angle, E_t, E_r")
+    left.set_title("accuracy against cost (blue: reductions, orange: ablation)")
+    left.grid(True, which="both", alpha=0.3)
+    markers = dict(R_m="o", repose="s", E_t="^", E_r="v")
+    order = list(table["name"])
+    for k, (_, _, _, short) in enumerate(METRICS):
+        x = np.arange(len(order)) + (k - 1.5) * 0.18
+        right.errorbar(x, 100 * table[f"d_{short}_rel"], yerr=100 * table[f"d_{short}_ci95"] / abs(
+            table.loc[table["name"] == REFERENCE, METRICS[k][0]].iloc[0]), fmt=markers[short], capsize=2,
+            label=short, linestyle="none")
+    right.axhline(0, color="k", lw=0.8)
+    right.set_xticks(np.arange(len(order)))
+    right.set_xticklabels(order, rotation=60, ha="right", fontsize=8)
+    right.set_ylabel("change against the all add-on run (%), 95 % interval")
+    right.legend(fontsize=8)
+    right.grid(True, axis="y", alpha=0.3)
+    fig.suptitle(f"Demo drum (300 spheroids sigma 1.5, D 100 mm, L 20 mm, 40 rpm, {BASE['revolutions']} rev.): "
+                 "each run once, one seed; intervals are fit / frame-scatter intervals")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+COLUMNS = ["family", "name", "what", "model", "E", "dt", "L", "N", "r_eq", "sigma", "n", "drum_wall",
+           "mixing_rate_per_s", "ci95_low", "ci95_high", "final_lacey",
+           "repose_deg", "repose_deg_low", "repose_deg_high", "ke_trans_J", "ke_trans_J_low", "ke_trans_J_high",
+           "ke_rot_J", "ke_rot_J_low", "ke_rot_J_high", "cpu_time_s", "wall_time_s", "rotate_loop_s",
+           "load_average_1min", "resumed_at_rotate"]
+
+
+def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
+    import pandas as pd
+
+    rows = [json.loads(path.read_text()) for path in sorted(results.glob("*/result.json"))]
+    if not rows:
+        print(f"ablation: no finished jobs in {results}")
+        return
+    order = {item.name: k for k, item in enumerate(jobs())}
+    table = pd.DataFrame(rows)
+    table["drum_wall"] = table.get("drum_wall", pd.Series(index=table.index, dtype=object)).fillna("mesh")
+    table = table.sort_values("name", key=lambda names: names.map(lambda n: order.get(n, len(order))))
+    table = table[[c for c in COLUMNS if c in table.columns]]
+    docs.mkdir(parents=True, exist_ok=True)
+    if REFERENCE in set(table["name"]):
+        table = compare(table, table[table["name"] == REFERENCE].iloc[0].to_dict())
+    for family, filename in (("ablation", "ablation_results.csv"), ("reduction", "model_reduction_results.csv")):
+        part = table[(table["family"] == family) | (table["name"] == REFERENCE)]
+        part.to_csv(docs / filename, index=False, float_format="%.6g")
+    if REFERENCE in set(table["name"]) and len(table) > 1:
+        plot(table, docs / "model_reduction_accuracy_vs_time.png")
+    print(f"ablation: {len(table)} finished job(s) of {len(order)} aggregated into {docs}")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True)
+    for name in ("list", "run", "run-one", "aggregate"):
+        sub = commands.add_parser(name)
+        if name in ("run", "run-one"):
+            sub.add_argument("--np", type=int, default=1, help="MPI ranks per job (default 1)")
+        if name == "run":
+            sub.add_argument("--only", nargs="+", metavar="NAME", help="run only these jobs (see list)")
+        if name == "run-one":
+            sub.add_argument("--index", type=int, required=True)
+    args = parser.parse_args(argv)
+    items = jobs()
+    if args.command == "list":
+        for index, item in enumerate(items):
+            done = "done" if (RESULTS / item.name / "result.json").exists() else "-"
+            print(f"{index:3d} {item.name:18s} {item.study:9s} {done:5s} {item.what}")
+    elif args.command == "run":
+        unknown = set(args.only or []) - {item.name for item in items}
+        if unknown:
+            parser.error(f"unknown job(s): {', '.join(sorted(unknown))}; see `list`")
+        for item in items:
+            if not args.only or item.name in args.only:
+                try:
+                    run_one(item, args.np)
+                except Exception as err:  # a failed job must not stop the list; its folder keeps the logs
+                    print(f"ablation: {item.name}: FAILED ({err}); see {RESULTS / item.name}/screen.txt", flush=True)
+                    continue
+                aggregate()
+    elif args.command == "run-one":
+        if not 0 <= args.index < len(items):
+            parser.error(f"--index must be in 0..{len(items) - 1}, got {args.index}")
+        run_one(items[args.index], args.np)
+    else:
+        aggregate()
+
+
+if __name__ == "__main__":
+    main()
