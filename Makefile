@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study test test-cpp smoke bench-build bench-contact bench-stability clean distclean
+.PHONY: all deps liggghts demo study ablation test test-cpp smoke bench-build bench-contact bench-stability clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -57,6 +57,12 @@ demo: liggghts
 SCALE ?= demo
 study: liggghts
 	$(PYTHON) mk/study.py run --scale $(SCALE) --np $(NP)
+
+# Ablation and model reduction on the demo drum (mk/ablation.py): runs what is not finished, one np-1 job
+# at a time, niced, then aggregates docs/ablation_results.csv, docs/model_reduction_results.csv and
+# docs/model_reduction_accuracy_vs_time.png.
+ablation: liggghts
+	nice -n 10 $(PYTHON) mk/ablation.py run --np 1
 
 # Contact-level benchmarks of the add-on kernels against stock's calc_contact_point (docs/bench/README.md).
 # build/bench/contact_bench compiles stock's solver from the unpacked LIGGGHTS tree, never from git.

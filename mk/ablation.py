@@ -189,9 +189,11 @@ def plot(table, path: Path) -> None:
     fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5.2))
     for _, row in table.iterrows():
         colour = "k" if row["name"] == REFERENCE else ("C0" if row["family"] == "reduction" else "C1")
-        left.errorbar(row["cpu_time_s"], 100 * row["scene_error"], yerr=100 * row["scene_error_ci95"],
-                      fmt="o", color=colour, capsize=3)
-        left.annotate(row["name"], (row["cpu_time_s"], 100 * row["scene_error"]), textcoords="offset points",
+        error, half = 100 * row["scene_error"], 100 * row["scene_error_ci95"]
+        left.errorbar(row["cpu_time_s"], error, yerr=[[min(half, error)], [half]], fmt="o", color=colour,
+                      capsize=3)
+        label = row["name"] + (" (bar: noise floor)" if row["name"] == REFERENCE else "")
+        left.annotate(label, (row["cpu_time_s"], 100 * row["scene_error"]), textcoords="offset points",
                       xytext=(4, 4), fontsize=8)
     left.set_xscale("log")
     left.set_xlabel("CPU time of the job, np 1 (s)")

@@ -15,6 +15,7 @@ from .packing import PackingFraction
 from .plots import plot_energy, plot_parameter_study, plot_velocity_field
 from .readers import read_frames
 from .report import RunDescription, write_demo_report
+from .repose import ReposeAngle, mean_ci95
 from .velocity import LAYERS, VelocityField
 
 
@@ -153,6 +154,20 @@ def run_energy(args) -> None:
         plot_energy(energies, args.plot)
 
 
+def run_repose(args) -> None:
+    angles = ReposeAngle(read_frames(args.dumps), axis=args.axis, bin_width=args.bin_width,
+                         chord_fraction=args.chord_fraction, dt=args.dt, t0=args.t0).run().results
+    print(angles.to_string(index=False))
+    if args.after is not None:
+        if args.dt is None:
+            raise ValueError("--after needs --dt")
+        angles = angles[angles["time"] >= args.after]
+    mean, low, high = mean_ci95(angles["angle_deg"])
+    print(f"mean angle_deg {mean:.4g} (95 % interval {low:.4g}-{high:.4g}, {len(angles)} frames)")
+    if args.csv:
+        angles.to_csv(args.csv, index=False)
+
+
 def run_velocity(args) -> None:
     frames = read_frames(args.dumps)
     field = VelocityField(frames, rpm=args.rpm, radius=args.radius, cell=_cell_size(args, frames), axis=args.axis,
@@ -233,6 +248,20 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_argument("--t0", type=float, default=0.0, help="time rotation starts, s (default: 0)")
     sub.add_argument("--fix-i0", type=float, metavar="VALUE", help="hold I0 at VALUE (default: fitted)")
     sub.add_argument("--fix-if", type=float, metavar="VALUE", help="hold If at VALUE (default: fitted)")
+
+    sub = command("repose", run_repose, "Dynamic angle of repose per frame (free-surface slope of the bed) "
+                  "and its mean with a Student-t 95 percent interval.")
+    dumps_argument(sub)
+    sub.add_argument("--axis", choices="xyz", default="z", help="drum axis; gravity along minus the second "
+                     "in-plane axis (default: z, gravity -y)")
+    sub.add_argument("--bin-width", type=positive_float, metavar="W",
+                     help="surface bin width in m (default: one volume-equivalent diameter)")
+    sub.add_argument("--chord-fraction", type=positive_float, default=0.6,
+                     help="central fraction of the bed's width that is fitted (default: 0.6)")
+    sub.add_argument("--dt", type=positive_float, help="timestep size in s (adds time = step*dt - t0)")
+    sub.add_argument("--t0", type=float, default=0.0, help="time rotation starts, s (default: 0)")
+    sub.add_argument("--after", type=float, metavar="T", help="average only frames with time >= T (needs --dt)")
+    sub.add_argument("--csv", metavar="OUT", help="also write the per-frame table")
 
     sub = command("energy", run_energy, "Translational and rotational kinetic energy per frame.")
     dumps_argument(sub)

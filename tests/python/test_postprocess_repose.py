@@ -55,3 +55,16 @@ def test_mean_ci95_student_t():
     assert mean == 2.0
     assert high - mean == pytest.approx(4.302652729749464 / np.sqrt(3), rel=1e-9)
     assert np.isnan(mean_ci95([5.0])[1])
+
+
+def test_repose_command(tmp_path, capsys):
+    from postprocess.__main__ import main
+    from postprocess.writers import write_text_dump
+
+    for k in range(4):
+        write_text_dump(tmp_path / f"dump.{k}.txt", [tilted_bed(20.0, seed=k, step=1000 * k)])
+    main(["repose", str(tmp_path / "dump.*.txt"), "--dt", "1e-3", "--after", "1.0", "--csv", str(tmp_path / "a.csv")])
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert last.startswith("mean angle_deg ") and last.endswith(", 3 frames)")
+    assert abs(float(last.split()[2]) - 20.0) < 2.0
+    assert len(pd.read_csv(tmp_path / "a.csv")) == 3

@@ -1,0 +1,121 @@
+"""mk/ablation.py: job list, model files against the whitelist, metrics and aggregation (no LIGGGHTS run)."""
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from postprocess.readers import Frame
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "mk"))
+import ablation  # noqa: E402  (mk/ablation.py)
+
+PREFIX = {"tangential": "TANGENTIAL_", "rolling_friction": "ROLLING_", "surface": "SURFACE_"}
+
+
+def gran_model(contact_model: str) -> str:
+    """GRAN_MODEL(...) line of a literal `model ... tangential ... [rolling_friction ...] [surface ...]` string."""
+    words = dict(zip(contact_model.split()[0::2], contact_model.split()[1::2]))
+    part = {key: PREFIX.get(key, "") + words[key].upper().replace("/", "_") for key in words}
+    return (f"GRAN_MODEL({part['model']}, {part.get('tangential', 'TANGENTIAL_OFF')}, COHESION_OFF, "
+            f"{part.get('rolling_friction', 'ROLLING_OFF')}, {part.get('surface', 'SURFACE_DEFAULT')})")
+
+
+def test_job_names_are_unique_and_the_ablation_set_comes_first():
+    jobs = ablation.jobs()
+    names = [job.name for job in jobs]
+    assert len(set(names)) == len(names)
+    assert names[:6] == ["addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock"]
+    assert {job.study for job in jobs} == {"ablation", "reduction"}
+    for job in jobs:  # every job differs from the reference in the stated way only
+        changed = {key for key, value in job.variables.items() if ablation.BASE.get(key) != value}
+        assert len(changed) <= 2, (job.name, changed)
+
+
+@pytest.mark.parametrize("model", sorted({job.variables["model"] for job in ablation.jobs()}))
+def test_every_model_file_exists_and_its_combination_is_whitelisted(model):
+    text = (REPO / "inputs" / "lib" / f"model_{model}.in").read_text()
+    contact = re.search(r'^variable contact_model\s+string\s+"([^"]+)"', text, re.M).group(1)
+    whitelist = (REPO / "liggghts_src_patch" / "style_contact_model_user.whitelist").read_text()
+    assert whitelist.endswith("\n")
+    assert gran_model(contact) in set(whitelist.splitlines())
+
+
+def test_ablation_variants_swap_exactly_one_sub_model():
+    def words(model):
+        text = (REPO / "inputs" / "lib" / f"model_{model}.in").read_text()
+        contact = re.search(r'contact_model\s+string\s+"([^"]+)"', text).group(1).split()
+        return dict(zip(contact[0::2], contact[1::2]))
+
+    addon = words("addon")
+    for model, swapped in (("abl_normal", {"model"}), ("abl_tangential", {"tangential"}),
+                           ("abl_rolling", {"rolling_friction"}), ("abl_surface", {"surface", "model"})):
+        assert {key for key in addon if words(model)[key] != addon[key]} == swapped
+
+
+def test_loop_times(tmp_path):
+    log = tmp_path / "log.liggghts"
+    log.write_text("Loop time of 12.5 on 1 procs for 100 steps with 300 atoms\nx\n"
+                   "Loop time of 3.25e+02 on 1 procs for 200 steps with 300 atoms\n")
+    assert ablation.loop_times(log) == [12.5, 325.0]
+    assert ablation.loop_times(tmp_path / "missing") == []
+
+
+def bed_frame(step, angle, seed):
+    rng = np.random.default_rng(seed)
+    d, radius = 0.004, 0.05
+    u, v = np.meshgrid(np.arange(-radius, radius, d), np.arange(-radius, radius, d))
+    u, v = u.ravel() + 1e-4 * rng.standard_normal(u.size), v.ravel()
+    keep = (u**2 + v**2 < (radius - d) ** 2) & (v < -0.03 + np.tan(np.radians(angle)) * u)
+    count = int(keep.sum())
+    atoms = pd.DataFrame({"id": np.arange(1, count + 1), "type": 2, "x": u[keep], "y": v[keep], "z": 0.01,
+                          "vx": 0.1, "vy": 0.0, "vz": 0.0, "omegax": 0.0, "omegay": 0.0, "omegaz": 2.0,
+                          "mass": 1e-4, "radius": d / 2})
+    return Frame(step, atoms)
+
+
+def test_scene_metrics_skip_the_start_and_give_intervals():
+    dt = 1e-3
+    frames = [bed_frame(step, 25.0 if step >= 750 else 0.0, step) for step in range(0, 3000, 250)]
+    metrics = ablation.scene_metrics(frames, dt, t_steady=0.75)
+    assert metrics["steady_frames"] == 9
+    assert metrics["repose_deg"] == pytest.approx(25.0, abs=2.0)
+    assert metrics["repose_deg_low"] <= metrics["repose_deg"] <= metrics["repose_deg_high"]
+    count = len(frames[-1])
+    assert metrics["ke_trans_J"] == pytest.approx(0.5 * 1e-4 * 0.01 * count, rel=0.2)
+
+
+def fake_result(name, family, rate, cpu, repose=30.0):
+    return dict(ablation.BASE, name=name, family=family, what=name, study=family, mixing_rate_per_s=rate,
+                ci95_low=rate - 0.05, ci95_high=rate + 0.05, final_lacey=0.95, repose_deg=repose,
+                repose_deg_low=repose - 1, repose_deg_high=repose + 1, ke_trans_J=1e-3, ke_trans_J_low=0.9e-3,
+                ke_trans_J_high=1.1e-3, ke_rot_J=1e-5, ke_rot_J_low=0.8e-5, ke_rot_J_high=1.2e-5,
+                cpu_time_s=cpu, wall_time_s=cpu, rotate_loop_s=cpu * 0.8, load_average_1min=1.0,
+                resumed_at_rotate=False, dt=1e-5)
+
+
+def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
+    results, docs = tmp_path / "results", tmp_path / "docs"
+    for row in (fake_result("addon", "ablation", 0.6, 600.0), fake_result("stock", "ablation", 0.5, 700.0),
+                fake_result("E1e7", "reduction", 0.6, 900.0, repose=33.0)):
+        (results / row["name"]).mkdir(parents=True)
+        (results / row["name"] / "result.json").write_text(json.dumps(row))
+    ablation.aggregate(results, docs)
+    abl = pd.read_csv(docs / "ablation_results.csv")
+    red = pd.read_csv(docs / "model_reduction_results.csv")
+    assert list(abl["name"]) == ["addon", "stock"]
+    assert list(red["name"]) == ["addon", "E1e7"]
+    stock = abl.set_index("name").loc["stock"]
+    assert stock["d_R_m"] == pytest.approx(-0.1)
+    assert stock["d_R_m_ci95"] == pytest.approx(0.05 * np.sqrt(2))
+    assert bool(stock["d_R_m_significant"])
+    e7 = red.set_index("name").loc["E1e7"]
+    assert e7["d_repose_rel"] == pytest.approx(0.1)
+    assert e7["scene_error"] == pytest.approx(np.sqrt(0.1**2 / 4))
+    assert e7["speedup"] == pytest.approx(600 / 900)
+    assert (docs / "model_reduction_accuracy_vs_time.png").stat().st_size > 10000
