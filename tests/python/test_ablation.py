@@ -119,3 +119,23 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
     assert e7["scene_error"] == pytest.approx(np.sqrt(0.1**2 / 4))
     assert e7["speedup"] == pytest.approx(600 / 900)
     assert (docs / "model_reduction_accuracy_vs_time.png").stat().st_size > 10000
+
+
+def test_analyser_adds_scene_metrics_and_cost_to_the_study_result(tmp_path):
+    from postprocess.writers import write_text_dump
+    from test_postprocess_cli import DT, drum_frames
+
+    for frame in drum_frames():
+        write_text_dump(tmp_path / f"dump.{frame.step:010d}.txt", [frame])
+    (tmp_path / "run_info.txt").write_text(f"dt {DT}\nrpm 30\n")
+    (tmp_path / "log.liggghts").write_text("Loop time of 5 on 1 procs for 1 steps with 800 atoms\n"
+                                           "Loop time of 7.5 on 1 procs for 1 steps with 800 atoms\n")
+    job = ablation.jobs()[0]
+    result = ablation.Analyser()(job, tmp_path, 10.0)
+    assert result["name"] == "addon" and result["family"] == "ablation"
+    assert result["mixing_rate_per_s"] == pytest.approx(1.5, rel=0.3)
+    assert abs(result["repose_deg"]) < 3.0  # the synthetic bed fills the lower half: flat surface
+    assert result["steady_frames"] == 8
+    assert result["rotate_loop_s"] == 7.5 and result["wall_time_s"] == 10.0
+    assert result["cpu_time_s"] >= 0 and result["resumed_at_rotate"] is False
+    json.dumps(result)  # result.json must be writable
