@@ -46,6 +46,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study  # noqa: E402  (mk/study.py: run_deck, analyse, run_job)
 
 from postprocess.energy import KineticEnergy  # noqa: E402
+from postprocess.mixing_rate import MixingRateFit  # noqa: E402
 from postprocess.readers import read_frames  # noqa: E402
 from postprocess.repose import ReposeAngle, mean_ci95  # noqa: E402
 
@@ -222,10 +223,19 @@ def plot(table, path: Path) -> None:
 
 
 COLUMNS = ["family", "name", "what", "model", "E", "dt", "L", "N", "r_eq", "sigma", "n", "drum_wall",
-           "mixing_rate_per_s", "ci95_low", "ci95_high", "final_lacey",
+           "mixing_rate_per_s", "ci95_low", "ci95_high", "final_lacey", "rate_if1_per_s", "rate_if1_low", "rate_if1_high",
            "repose_deg", "repose_deg_low", "repose_deg_high", "ke_trans_J", "ke_trans_J_low", "ke_trans_J_high",
            "ke_rot_J", "ke_rot_J_low", "ke_rot_J_high", "cpu_time_s", "wall_time_s", "rotate_loop_s",
            "load_average_1min", "resumed_at_rotate"]
+
+
+def fit_fixed_if(lacey) -> dict:
+    """R_m of eq. 11 with If held at 1 and I0 free, with its 95 % interval (NaN if the fit fails)."""
+    try:
+        fit = MixingRateFit(lacey["time"], lacey["lacey"], fix_if=1.0).run().results
+    except ValueError:
+        return dict(rate_if1_per_s=float("nan"), rate_if1_low=float("nan"), rate_if1_high=float("nan"))
+    return dict(rate_if1_per_s=fit.rate, rate_if1_low=fit.ci95[0], rate_if1_high=fit.ci95[1])
 
 
 def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
@@ -236,6 +246,10 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
         print(f"ablation: no finished jobs in {results}")
         return
     order = {item.name: k for k, item in enumerate(jobs())}
+    for row in rows:  # second fit with If = 1 (fully mixed): less sensitive to a plateau not yet reached
+        lacey_csv = results / row["name"] / "lacey.csv"
+        if lacey_csv.exists():
+            row.update(fit_fixed_if(pd.read_csv(lacey_csv)))
     table = pd.DataFrame(rows)
     table["drum_wall"] = table.get("drum_wall", pd.Series(index=table.index, dtype=object)).fillna("mesh")
     table = table.sort_values("name", key=lambda names: names.map(lambda n: order.get(n, len(order))))

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from scipy.special import erf
 
 from postprocess.readers import Frame
 
@@ -105,8 +106,12 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
                 fake_result("E1e7", "reduction", 0.6, 900.0, repose=33.0)):
         (results / row["name"]).mkdir(parents=True)
         (results / row["name"] / "result.json").write_text(json.dumps(row))
+    time = np.linspace(0, 3, 61)
+    pd.DataFrame({"time": time, "lacey": 0.1 + 0.9 * erf(0.5 * time)}).to_csv(results / "addon" / "lacey.csv")
     ablation.aggregate(results, docs)
     abl = pd.read_csv(docs / "ablation_results.csv")
+    assert abl.set_index("name").loc["addon", "rate_if1_per_s"] == pytest.approx(0.5, rel=1e-6)
+    assert np.isnan(abl.set_index("name").loc["stock", "rate_if1_per_s"])  # no lacey.csv
     red = pd.read_csv(docs / "model_reduction_results.csv")
     assert list(abl["name"]) == ["addon", "stock"]
     assert list(red["name"]) == ["addon", "E1e7"]
