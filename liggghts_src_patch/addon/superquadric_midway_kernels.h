@@ -64,6 +64,7 @@ struct PairContact {
   double curvatureI = 0.0, curvatureJ = 0.0;  // mean curvature of i at surfacePointI, of j at surfacePointJ
   double radiusI = 0.0, radiusJ = 0.0, effectiveRadius = 0.0;  // capped local radii, R* = RiRj/(Ri+Rj)
   int iterations = 0;
+  int fallbacks = 0;             // fallback stages this solve needed (line-searched restart, bisection)
 };
 
 struct WallContact {
@@ -113,6 +114,40 @@ bool solveLinear(double A[N][N], double b[N]) {
     b[r] /= A[r][r];
   }
   return true;
+}
+
+// Adds `shift` times the largest |entry| of A to its first `block` diagonal entries: a
+// Levenberg-Marquardt-like shift that keeps a solve finite where flat faces leave the Hessians
+// without tangential curvature.
+template <int N>
+void shiftDiagonal(double A[N][N], int block, double shift) {
+  double scale = 0.0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) scale = std::max(scale, std::fabs(A[i][j]));
+  for (int k = 0; k < block; ++k) A[k][k] += shift * scale;
+}
+
+// solveLinear; if A is singular, retried once with shiftDiagonal(A, block, shift).
+template <int N>
+bool solveLinearShifted(double A[N][N], double b[N], int block, double shift) {
+  double shifted[N][N], rhs[N];
+  std::copy(&A[0][0], &A[0][0] + N * N, &shifted[0][0]);
+  std::copy(b, b + N, rhs);
+  if (solveLinear<N>(A, b)) return true;
+  shiftDiagonal<N>(shifted, block, shift);
+  std::copy(rhs, rhs + N, b);
+  return solveLinear<N>(shifted, b);
+}
+
+// Jacobian of eqs. 2-3 with respect to (X / L, mu), its rows scaled as MidwayIterate's residual
+// r = (L (grad G_i + mu^2 grad G_j), G_i - G_j); L = 1 gives the plain derivatives in (X, mu).
+inline void midwayJacobian(const FunctionEval& fi, const FunctionEval& fj, double mu, double L, double J[4][4]) {
+  for (int k = 0; k < 3; ++k) {
+    for (int l = 0; l < 3; ++l) J[k][l] = L * L * (fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l]);
+    J[k][3] = 2.0 * mu * L * fj.gradient[k];
+    J[3][k] = L * (fi.gradient[k] - fj.gradient[k]);
+  }
+  J[3][3] = 0.0;
 }
 
 // Root alpha > 0 of G(X + alpha dir) for X inside (G(X) < 0). G is convex along the ray, so the root is
@@ -190,23 +225,12 @@ class MidwaySystem {
   }
 
   // Newton step of eq. 3 in the scaled unknowns; false if the Jacobian is singular. `regularisation`
-  // (relative to the largest entry) is added to the X-X block: a Levenberg-Marquardt-like shift that
-  // makes the step finite where flat faces leave the Hessians without tangential curvature.
+  // > 0 shifts the X-X block (shiftDiagonal) where flat faces make it singular.
   bool newtonStep(const MidwayIterate& it, double regularisation, Vec3& dX, double& dmu) const {
-    const double L = length_, mu2 = it.mu * it.mu;
+    const double L = length_;
     double J[4][4], rhs[4];
-    for (int k = 0; k < 3; ++k) {
-      for (int l = 0; l < 3; ++l) J[k][l] = L * L * (it.fi.hessian.m[k][l] + mu2 * it.fj.hessian.m[k][l]);
-      J[k][3] = 2.0 * it.mu * L * it.fj.gradient[k];
-      J[3][k] = L * (it.fi.gradient[k] - it.fj.gradient[k]);
-    }
-    J[3][3] = 0.0;
-    if (regularisation > 0.0) {
-      double scale = 0.0;
-      for (const auto& row : J)
-        for (double v : row) scale = std::max(scale, std::fabs(v));
-      for (int k = 0; k < 3; ++k) J[k][k] += regularisation * scale;
-    }
+    midwayJacobian(it.fi, it.fj, it.mu, L, J);
+    if (regularisation > 0.0) shiftDiagonal<4>(J, 3, regularisation);
     for (int k = 0; k < 4; ++k) rhs[k] = -it.residual[k];
     if (!solveLinear<4>(J, rhs)) return false;
     dX = L * Vec3{rhs[0], rhs[1], rhs[2]};
@@ -325,17 +349,7 @@ inline void minimiseWeightedGauges(const MidwaySystem& sys, double w, Vec3& X, i
                   2.0 * (1.0 - w) * (fj.gradient[r] * fj.gradient[c] + Hj * fj.hessian.m[r][c]);
       step[r] = -grad[r];
     }
-    double shifted[3][3];
-    std::copy(&A[0][0], &A[0][0] + 9, &shifted[0][0]);
-    if (!solveLinear<3>(A, step)) {  // flat faces: shift the Hessian as in MidwaySystem::newtonStep
-      double scale = 0.0;
-      for (int r = 0; r < 3; ++r) {
-        step[r] = -grad[r];
-        for (int c = 0; c < 3; ++c) scale = std::max(scale, std::fabs(shifted[r][c]));
-      }
-      for (int r = 0; r < 3; ++r) shifted[r][r] += 1e-6 * scale;
-      if (!solveLinear<3>(shifted, step)) return;
-    }
+    if (!solveLinearShifted<3>(A, step, 3, 1e-6)) return;  // shifted where flat faces make A singular
     Vec3 d{step[0], step[1], step[2]};
     if (!(dot(grad, d) < 0.0)) return;
     if (norm(d) > 2.0 * sys.stepLimit()) d = (2.0 * sys.stepLimit() / norm(d)) * d;  // nearly flat: stay local
@@ -502,10 +516,13 @@ inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape
   const detail::MidwaySystem sys(si, pi, sj, pj);
   const bool warm = warmStart != nullptr && isUsable(*warmStart);
   ++(warm ? diag.warmSolves : diag.coldSolves);
-  int iterations = 0;
+  int iterations = 0, fallbacks = 0;
   auto finish = [&](PairContact r) {
     (warm ? diag.warmIterations : diag.coldIterations) += static_cast<std::uint64_t>(iterations);
+    diag.dampedFallbacks += fallbacks > 0;
+    diag.robustFallbacks += fallbacks > 1;
     r.iterations = iterations;
+    r.fallbacks = fallbacks;
     if (r.status == ContactStatus::FAILED) ++diag.failures;
     return r;
   };
@@ -521,12 +538,12 @@ inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape
   detail::MidwayIterate it = firstIterate();
   bool converged = it.finite && detail::runNewton(sys, it, settings.maxNewtonIterations, true, settings, iterations);
   if (!converged) {
-    ++diag.dampedFallbacks;
+    ++fallbacks;
     it = coldIterate();
     converged = it.finite && detail::runNewton(sys, it, settings.maxDampedIterations, true, settings, iterations);
   }
   if (!converged) {
-    ++diag.robustFallbacks;
+    ++fallbacks;
     converged = detail::bisectWeightedGauges(sys, settings, it, iterations);
   }
   if (!converged) return finish(PairContact{});
@@ -568,6 +585,12 @@ inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
 inline bool contactGradient(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const PairContact& c,
                             const SolverSettings& settings, ContactGradient& gradient) {
   if (c.status != ContactStatus::CONTACT) return false;
+  if (si.path == ShapePath::SPHERE && sj.path == ShapePath::SPHERE) {  // delta = a_i + a_j - |c_j - c_i|, R* fixed
+    gradient = ContactGradient{};
+    gradient.overlap.centreI = c.normal;
+    gradient.overlap.centreJ = -c.normal;
+    return true;
+  }
   const Vec3 X0 = pi.centre + c.midway.offsetFromCentreI, n = c.normal;
   const double mu = c.midway.mu;
   const FunctionEval fi = evaluateShapeFunction(si, pi, X0, true), fj = evaluateShapeFunction(sj, pj, X0, true);
@@ -593,27 +616,12 @@ inline bool contactGradient(const Shape& si, const Pose& pi, const Shape& sj, co
     const Vec3 dGradI = cross(mi.dw, fi.gradient) - fi.hessian * ui0;
     const Vec3 dGradJ = cross(mj.dw, fj.gradient) - fj.hessian * uj0;
     double A[4][4], b[4];
-    for (int k = 0; k < 3; ++k) {
-      for (int l = 0; l < 3; ++l) A[k][l] = fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l];
-      A[k][3] = 2.0 * mu * fj.gradient[k];
-      A[3][k] = fi.gradient[k] - fj.gradient[k];
-      b[k] = -(dGradI[k] + mu * mu * dGradJ[k]);
-    }
-    A[3][3] = 0.0;
+    detail::midwayJacobian(fi, fj, mu, 1.0, A);
+    for (int k = 0; k < 3; ++k) b[k] = -(dGradI[k] + mu * mu * dGradJ[k]);
     b[3] = dot(fi.gradient, ui0) - dot(fj.gradient, uj0);
-    double shifted[4][4], rhs[4];
-    std::copy(&A[0][0], &A[0][0] + 16, &shifted[0][0]);
-    std::copy(b, b + 4, rhs);
-    if (!detail::solveLinear<4>(A, b)) {
-      // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
-      // block picks the least-motion X0 (as MidwaySystem::newtonStep does).
-      double scale = 0.0;
-      for (const auto& row : shifted)
-        for (double v : row) scale = std::max(scale, std::fabs(v));
-      for (int k = 0; k < 3; ++k) shifted[k][k] += 1e-9 * scale;
-      std::copy(rhs, rhs + 4, b);
-      if (!detail::solveLinear<4>(shifted, b)) ok = false;
-    }
+    // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
+    // block picks the least-motion X0.
+    if (!detail::solveLinearShifted<4>(A, b, 3, 1e-9)) ok = false;
     const Vec3 dX{b[0], b[1], b[2]};
     const Vec3 dGrad = fi.hessian * dX + dGradI;
     const Vec3 dn = (1.0 / gradINorm) * (dGrad - dot(dGrad, n) * n);

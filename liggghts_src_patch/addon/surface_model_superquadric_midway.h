@@ -104,10 +104,9 @@ namespace ContactModels
       return shape;
     }
     sqmidway::Pose poseOf(int k) { return cache->pose(k, atom->x[k], atom->quaternion[k]); }
-    void recordSolve(int k, int iterations, std::uint64_t fallbacksBefore, bool failed)
+    void recordSolve(int k, int iterations, int fallbacks, bool failed)
     {
-      const std::uint64_t fallbacks = diag.dampedFallbacks + diag.robustFallbacks - fallbacksBefore;
-      cache->record(k, update->ntimestep, iterations, static_cast<int>(fallbacks), failed);
+      cache->record(k, update->ntimestep, iterations, fallbacks, failed);
     }
     static void put(const sqmidway::Vec3 & v, double * out) { out[0] = v.x; out[1] = v.y; out[2] = v.z; }
     void countFailure(const char * where)
@@ -187,6 +186,7 @@ namespace ContactModels
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
       cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
+      const sqmidway::Shape & shapeA = shapeOf(a), & shapeB = shapeOf(b);
       const sqmidway::Pose poseA = poseOf(a), poseB = poseOf(b);
 
       sqmidway::MidwayPoint warm;
@@ -195,12 +195,11 @@ namespace ContactModels
         warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
         warm.mu = hist[warm_offset + WARM_MU];
       }
-      const std::uint64_t fallbacksBefore = diag.dampedFallbacks + diag.robustFallbacks;
       const sqmidway::PairContact c =
-          sqmidway::solvePairContact(shapeOf(a), poseA, shapeOf(b), poseB, haveWarm ? &warm : nullptr, solver, diag);
+          sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, haveWarm ? &warm : nullptr, solver, diag);
       const bool failed = c.status == sqmidway::ContactStatus::FAILED;
-      recordSolve(sidata.i, c.iterations, fallbacksBefore, failed);
-      if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, fallbacksBefore, failed);
+      recordSolve(sidata.i, c.iterations, c.fallbacks, failed);
+      if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, c.fallbacks, failed);
 
       if (failed) countFailure("pair");
       if (hist) {
@@ -222,9 +221,7 @@ namespace ContactModels
       put(c.contactPoint, sidata.contact_point);
       if (hist) hist[gradient_offset] = 0.0;
       sqmidway::ContactGradient g;
-      // Two spheres: the plain force along the centre line is already the exact gradient.
-      const bool spheres = shapeOf(a).path == sqmidway::ShapePath::SPHERE && shapeOf(b).path == sqmidway::ShapePath::SPHERE;
-      if (energyConsistent && hist && !spheres && sqmidway::contactGradient(shapeOf(a), poseA, shapeOf(b), poseB, c, solver, g)) {
+      if (energyConsistent && hist && sqmidway::contactGradient(shapeA, poseA, shapeB, poseB, c, solver, g)) {
         // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n (grad delta + delta/(5 R*) grad R*),
         // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
         const double w = c.overlap / (5.0 * c.effectiveRadius);
@@ -288,7 +285,7 @@ namespace ContactModels
     {
       const bool contact = w.status == sqmidway::ContactStatus::CONTACT;
       const bool failed = w.status == sqmidway::ContactStatus::FAILED;
-      recordSolve(sidata.i, 0, diag.dampedFallbacks + diag.robustFallbacks, failed);
+      recordSolve(sidata.i, 0, 0, failed);
       if (failed) { ++diag.failures; countFailure("wall"); }
       sidata.deltan = contact ? w.overlap : 0.0;
       if (contact) put(w.contactPoint, sidata.contact_point);

@@ -65,3 +65,18 @@ def with_errors(results, ref):
     for column, value in MISSING_ERRORS.items():
         df.loc[df["missing"], column] = value
     return df
+
+
+def add_output_arguments(parser, quick_help: str, name: str, raw_files: str):
+    """--quick, --out and --workdir, shared by the pair benchmarks. After parsing, resolve_output()."""
+    parser.add_argument("--quick", action="store_true", help=f"smoke test: {quick_help}")
+    parser.add_argument("--out", type=Path,
+                        help="where the CSV and PNGs go (default docs/bench; with --quick the workdir)")
+    parser.add_argument("--workdir", type=Path, default=REPO / "build" / "bench" / name, help=raw_files)
+
+
+def resolve_output(args):
+    """A smoke test leaves docs/bench alone: with --quick, --out defaults to the workdir."""
+    args.out = args.out or (args.workdir if args.quick else DOCS)
+    return args
+

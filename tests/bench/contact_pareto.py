@@ -10,7 +10,6 @@ against ns per contact). Prints the summary of the default settings. DIR default
 (with --quick, to the work directory under build/bench).
 """
 import argparse
-from pathlib import Path
 
 import matplotlib
 
@@ -19,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from bench_common import DOCS, REPO, reference_for, run_benchmark, with_errors  # noqa: E402
+from bench_common import add_output_arguments, reference_for, resolve_output, run_benchmark, with_errors  # noqa: E402
 
 # Stock evaluates a blockiness within 1e-2 of an integer as that integer (Superquadric::set: isInteger,
 # isEllipsoid), i.e. a slightly different shape. Pairs with such an n are reported apart, so that the
@@ -155,19 +154,14 @@ def timed_runs(args):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="smoke test: 20 pairs, 2 repetitions")
+    add_output_arguments(parser, "20 pairs, 2 repetitions", "pareto", "raw pairs.csv, results.csv and errors.csv")
     parser.add_argument("--pairs", type=int, default=2000)
     parser.add_argument("--reps", type=int, default=5, help="timing repetitions per run (median taken)")
     parser.add_argument("--runs", type=int, default=3,
                         help="benchmark processes; each gives its own cost ratios, ns_per_call is the median over runs")
-    parser.add_argument("--out", type=Path,
-                        help="where contact_pareto.csv and .png go (default docs/bench; with --quick the workdir)")
-    parser.add_argument("--workdir", type=Path, default=REPO / "build" / "bench" / "pareto",
-                        help="raw pairs.csv, results.csv and errors.csv")
-    args = parser.parse_args(argv)
+    args = resolve_output(parser.parse_args(argv))
     if args.quick:
         args.pairs, args.reps, args.runs = 20, 2, 1
-    args.out = args.out or (args.workdir if args.quick else DOCS)  # a smoke test leaves docs/bench alone
 
     pairs, results, ratios = timed_runs(args)
     ref = reference_for(pairs)

@@ -20,7 +20,6 @@ maps, and prints where each method fails. DIR defaults to docs/bench
 (with --quick, to the work directory under build/bench).
 """
 import argparse
-from pathlib import Path
 
 import matplotlib
 
@@ -29,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from bench_common import DOCS, REPO, reference_for, run_benchmark, with_errors  # noqa: E402
+from bench_common import add_output_arguments, reference_for, resolve_output, run_benchmark, with_errors  # noqa: E402
 
 WRONG_OVERLAP, WRONG_NORMAL = 1e-3, 1e-3
 INACCURATE = 1e-6  # a correct result off by more than this, in overlap (relative) or normal (rad)
@@ -140,16 +139,11 @@ def describe(df):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="smoke test: one orientation per grid point")
+    add_output_arguments(parser, "one orientation per grid point", "stability", "raw pairs.csv, results.csv and rows.csv")
     parser.add_argument("--repeats", type=int, default=3, help="random orientations per grid point")
-    parser.add_argument("--out", type=Path,
-                        help="where stability_map.csv and the PNGs go (default docs/bench; with --quick the workdir)")
-    parser.add_argument("--workdir", type=Path, default=REPO / "build" / "bench" / "stability",
-                        help="raw pairs.csv, results.csv and rows.csv")
-    args = parser.parse_args(argv)
+    args = resolve_output(parser.parse_args(argv))
     if args.quick:
         args.repeats = 1
-    args.out = args.out or (args.workdir if args.quick else DOCS)  # a smoke test leaves docs/bench alone
 
     pairs, results = run_benchmark("stability", args.workdir, "--repeats", args.repeats)
     ref = reference_for(pairs)

@@ -75,3 +75,20 @@ TEST(ContactGradient, OverlapAndRadiusGradientsMatchFiniteDifferences) {
   }
   EXPECT_EQ(checked, 40);
 }
+
+TEST(ContactGradient, TwoSpheresGiveTheCentreLineGradient) {
+  // delta = a_i + a_j - |c_j - c_i| and R* = a_i a_j / (a_i + a_j): d delta / d c_i = n, no rotation terms.
+  const Shape si = makeShape(0.5, 0.5, 0.5, 2, 2), sj = makeShape(0.3, 0.3, 0.3, 2, 2);
+  const Pose pi = poseFromAxisAngle({0.1, -0.2, 0.3}, {1, 2, 3}, 0.7);
+  const Pose pj = poseFromAxisAngle({0.1 + 0.45, -0.2 + 0.4, 0.3 + 0.3}, {3, 1, 2}, 1.1);
+  const PairContact c = solve(si, pi, sj, pj);
+  ASSERT_EQ(c.status, ContactStatus::CONTACT);
+  ContactGradient g;
+  ASSERT_TRUE(contactGradient(si, pi, sj, pj, c, SolverSettings{}, g));
+  const Vec3 n = (1.0 / norm(pj.centre - pi.centre)) * (pj.centre - pi.centre);
+  EXPECT_NEAR(norm(g.overlap.centreI - n), 0.0, 1e-15);
+  EXPECT_NEAR(norm(g.overlap.centreJ + n), 0.0, 1e-15);
+  for (const Vec3& zero : {g.overlap.rotationI, g.overlap.rotationJ, g.effectiveRadius.centreI,
+                           g.effectiveRadius.rotationI, g.effectiveRadius.centreJ, g.effectiveRadius.rotationJ})
+    EXPECT_EQ(norm(zero), 0.0);
+}

@@ -98,6 +98,9 @@ TEST(Robustness, EachFallbackStageAloneGivesTheSameContact) {
   EXPECT_EQ(d1.dampedFallbacks, 1u);
   EXPECT_EQ(d1.robustFallbacks, 0u);
   EXPECT_EQ(d2.robustFallbacks, 1u);
+  EXPECT_EQ(ref.fallbacks, 0);  // each result carries its own count of the stages it needed
+  EXPECT_EQ(r1.fallbacks, 1);
+  EXPECT_EQ(r2.fallbacks, 2);
   for (const PairContact& r : {r1, r2}) {
     ASSERT_EQ(r.status, ContactStatus::CONTACT);
     EXPECT_NEAR(r.overlap, ref.overlap, 1e-11);  // each stage stops at residualTolerance (1e-10)
