@@ -86,33 +86,62 @@ inline double effectiveRadius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj)
 
 namespace detail {
 
-// Solves A x = b (n <= 4) by Gaussian elimination with partial pivoting; false if A is singular to
-// round-off relative to its largest entry.
+// LU factors of an N x N matrix (N <= 4) with partial pivoting: one factorisation, any number of
+// right-hand sides (contactGradient solves twelve with one Jacobian).
 template <int N>
-bool solveLinear(double A[N][N], double b[N]) {
-  double scale = 0.0;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) scale = std::max(scale, std::fabs(A[i][j]));
-  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-  for (int col = 0; col < N; ++col) {
-    int pivot = col;
-    for (int r = col + 1; r < N; ++r)
-      if (std::fabs(A[r][col]) > std::fabs(A[pivot][col])) pivot = r;
-    if (!(std::fabs(A[pivot][col]) > 1e-14 * scale)) return false;
-    if (pivot != col) {
-      for (int j = 0; j < N; ++j) std::swap(A[col][j], A[pivot][j]);
-      std::swap(b[col], b[pivot]);
+struct LuFactors {
+  double lu[N][N];
+  int row[N];  // row k of the factors is row row[k] of A
+
+  // False if A is singular to round-off relative to its largest entry.
+  bool factor(const double A[N][N]) {
+    double scale = 0.0;
+    for (int i = 0; i < N; ++i) {
+      row[i] = i;
+      for (int j = 0; j < N; ++j) scale = std::max(scale, std::fabs(lu[i][j] = A[i][j]));
     }
-    for (int r = col + 1; r < N; ++r) {
-      const double f = A[r][col] / A[col][col];
-      for (int j = col; j < N; ++j) A[r][j] -= f * A[col][j];
-      b[r] -= f * b[col];
+    if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+    for (int col = 0; col < N; ++col) {
+      int pivot = col;
+      for (int r = col + 1; r < N; ++r)
+        if (std::fabs(lu[r][col]) > std::fabs(lu[pivot][col])) pivot = r;
+      if (!(std::fabs(lu[pivot][col]) > 1e-14 * scale)) return false;
+      if (pivot != col) {
+        for (int j = 0; j < N; ++j) std::swap(lu[col][j], lu[pivot][j]);
+        std::swap(row[col], row[pivot]);
+      }
+      for (int r = col + 1; r < N; ++r) {
+        const double f = lu[r][col] /= lu[col][col];
+        for (int j = col + 1; j < N; ++j) lu[r][j] -= f * lu[col][j];
+      }
     }
+    return true;
   }
-  for (int r = N - 1; r >= 0; --r) {
-    for (int j = r + 1; j < N; ++j) b[r] -= A[r][j] * b[j];
-    b[r] /= A[r][r];
+
+  // factor(A); if A is singular, factor(A shifted by shiftDiagonal(block, shift)).
+  bool factorShifted(const double A[N][N], int block, double shift);
+
+  // b <- A^-1 b.
+  void solve(double b[N]) const {
+    double y[N];
+    for (int r = 0; r < N; ++r) {
+      y[r] = b[row[r]];
+      for (int c = 0; c < r; ++c) y[r] -= lu[r][c] * y[c];
+    }
+    for (int r = N - 1; r >= 0; --r) {
+      for (int c = r + 1; c < N; ++c) y[r] -= lu[r][c] * y[c];
+      y[r] /= lu[r][r];
+    }
+    std::copy(y, y + N, b);
   }
+};
+
+// Solves A x = b in place (b <- x); false if A is singular (see LuFactors::factor).
+template <int N>
+bool solveLinear(const double A[N][N], double b[N]) {
+  LuFactors<N> f;
+  if (!f.factor(A)) return false;
+  f.solve(b);
   return true;
 }
 
@@ -127,16 +156,22 @@ void shiftDiagonal(double A[N][N], int block, double shift) {
   for (int k = 0; k < block; ++k) A[k][k] += shift * scale;
 }
 
-// solveLinear; if A is singular, retried once with shiftDiagonal(A, block, shift).
 template <int N>
-bool solveLinearShifted(double A[N][N], double b[N], int block, double shift) {
-  double shifted[N][N], rhs[N];
+bool LuFactors<N>::factorShifted(const double A[N][N], int block, double shift) {
+  if (factor(A)) return true;
+  double shifted[N][N];
   std::copy(&A[0][0], &A[0][0] + N * N, &shifted[0][0]);
-  std::copy(b, b + N, rhs);
-  if (solveLinear<N>(A, b)) return true;
   shiftDiagonal<N>(shifted, block, shift);
-  std::copy(rhs, rhs + N, b);
-  return solveLinear<N>(shifted, b);
+  return factor(shifted);
+}
+
+// solveLinear, with the shift of LuFactors::factorShifted if A is singular.
+template <int N>
+bool solveLinearShifted(const double A[N][N], double b[N], int block, double shift) {
+  LuFactors<N> f;
+  if (!f.factorShifted(A, block, shift)) return false;
+  f.solve(b);
+  return true;
 }
 
 // Jacobian of eqs. 2-3 with respect to (X / L, mu), its rows scaled as MidwayIterate's residual
@@ -151,8 +186,17 @@ inline void midwayJacobian(const FunctionEval& fi, const FunctionEval& fj, doubl
 }
 
 // Root alpha > 0 of G(X + alpha dir) for X inside (G(X) < 0). G is convex along the ray, so the root is
-// unique; safeguarded Newton, bisection whenever Newton leaves the bracket. NaN if it cannot be found.
+// unique. Spheres and ellipsoids: |p + alpha q| = 1 in the scaled body frame, a quadratic (its stable
+// root). Otherwise safeguarded Newton, bisection whenever Newton leaves the bracket. NaN if none is found.
 inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3& X, const Vec3& dir, double length) {
+  if (shape.path != ShapePath::GENERAL) {
+    const Vec3 x = toBody(pose, X), d = transposeTimes(pose.rotation, dir);
+    const Vec3 p{x.x / shape.a, x.y / shape.b, x.z / shape.c}, q{d.x / shape.a, d.y / shape.b, d.z / shape.c};
+    const double qq = dot(q, q), pq = dot(p, q), inside = dot(p, p) - 1.0;
+    if (!(inside < 0.0 && qq > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    const double root = std::sqrt(pq * pq - qq * inside);
+    return pq >= 0.0 ? -inside / (pq + root) : (root - pq) / qq;
+  }
   double lo = 0.0, hi = std::numeric_limits<double>::infinity();
   double alpha = 0.0;
   FunctionEval e = evaluateShapeFunction(shape, pose, X, false);
@@ -566,9 +610,19 @@ struct ContactGradient {
 
 namespace detail {
 
-// Gradient of the mean curvature in the body frame, by central differences (it needs third
-// derivatives of the gauge otherwise); the step is far above round-off and far below the shape's size.
+// Gradient of the mean curvature in the body frame. Spheres and ellipsoids in closed form: their level
+// sets are those of x^T M x, M = diag(a^-2, b^-2, c^-2), so with u = M x
+// K = (tr M |u|^2 - u.Mu) / (2 |u|^3) and grad K = M dK/du. General shapes by central differences (they
+// need third derivatives of the gauge otherwise); the step is far above round-off and far below the size.
 inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
+  if (shape.path != ShapePath::GENERAL) {
+    const Vec3 m{1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)};
+    const Vec3 u{m.x * x.x, m.y * x.y, m.z * x.z}, mTimesU{m.x * u.x, m.y * u.y, m.z * u.z};
+    const double traceM = m.x + m.y + m.z, u2 = dot(u, u), len = std::sqrt(u2);
+    const Vec3 dKdu = (1.0 / (len * u2)) * (traceM * u - mTimesU) -
+                      (1.5 * (traceM * u2 - dot(u, mTimesU)) / (u2 * u2 * len)) * u;
+    return {m.x * dKdu.x, m.y * dKdu.y, m.z * dKdu.z};
+  }
   const double h = 1e-5 * shape.volumeEquivalentRadius;
   Vec3 g;
   for (int k = 0; k < 3; ++k) {
@@ -610,18 +664,20 @@ inline bool contactGradient(const Shape& si, const Pose& pi, const Shape& sj, co
   // gradient by -H u(X) + dw x grad G, with u(X) = dc + dw x (X - centre).
   struct Motion { Vec3 dc, dw; };
   auto displacement = [](const Motion& m, const Vec3& centre, const Vec3& X) { return m.dc + cross(m.dw, X - centre); };
-  bool ok = true;
+  double A[4][4];
+  detail::midwayJacobian(fi, fj, mu, 1.0, A);
+  detail::LuFactors<4> jacobian;
+  // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
+  // block picks the least-motion X0.
+  if (!jacobian.factorShifted(A, 3, 1e-9)) return false;
   auto change = [&](const Motion& mi, const Motion& mj, double& dOverlap, double& dRadius) {
     const Vec3 ui0 = displacement(mi, pi.centre, X0), uj0 = displacement(mj, pj.centre, X0);
     const Vec3 dGradI = cross(mi.dw, fi.gradient) - fi.hessian * ui0;
     const Vec3 dGradJ = cross(mj.dw, fj.gradient) - fj.hessian * uj0;
-    double A[4][4], b[4];
-    detail::midwayJacobian(fi, fj, mu, 1.0, A);
+    double b[4];
     for (int k = 0; k < 3; ++k) b[k] = -(dGradI[k] + mu * mu * dGradJ[k]);
     b[3] = dot(fi.gradient, ui0) - dot(fj.gradient, uj0);
-    // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
-    // block picks the least-motion X0.
-    if (!detail::solveLinearShifted<4>(A, b, 3, 1e-9)) ok = false;
+    jacobian.solve(b);
     const Vec3 dX{b[0], b[1], b[2]};
     const Vec3 dGrad = fi.hessian * dX + dGradI;
     const Vec3 dn = (1.0 / gradINorm) * (dGrad - dot(dGrad, n) * n);
@@ -647,6 +703,7 @@ inline bool contactGradient(const Shape& si, const Pose& pi, const Shape& sj, co
     change(still, Motion{e, Vec3{}}, o.centreJ[k], r.centreJ[k]);
     change(still, Motion{Vec3{}, e}, o.rotationJ[k], r.rotationJ[k]);
   }
+  bool ok = true;
   for (const RigidGradient* g : {&o, &r})
     ok = ok && isFinite(g->centreI) && isFinite(g->rotationI) && isFinite(g->centreJ) && isFinite(g->rotationJ);
   return ok;

@@ -2,6 +2,7 @@
 
     .venv/bin/python tests/bench/scene_bench.py [--scene packing|drum] [--np 1 2] [--sigma 0.5 1 1.5 3]
                                                 [--N 1000] [--repeats 1] [--csv docs/bench/scene_bench_<scene>.csv]
+    .venv/bin/python tests/bench/scene_bench.py --plot-only --csv docs/bench/scene_bench_<scene>.csv
 
 Scenes (the timed stage is the last `run`; LIGGGHTS's own "Loop time" line and its Pair / Neigh /
 Comm / Other breakdown):
@@ -15,7 +16,8 @@ Comm / Other breakdown):
 Models: `sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`.
 The runs of one repeat are interleaved, so that a slow spell on this shared machine hits all
 models alike; ratios are taken per repeat and their median printed, with the targets of the
-tracker issue. A script that prints numbers, not a test.
+tracker issue. The chart (the CSV's name with .png) shows the cost per particle-step of every run,
+split into Pair and the rest. A script that prints numbers, not a test.
 """
 from __future__ import annotations
 
@@ -128,6 +130,36 @@ def report(table: pd.DataFrame, args) -> None:
             print(f"  speed-up np 1 -> np {other}: " + ", ".join(f"{m} {s:g}: {show(v)}" for (m, s), v in speedup.items()))
 
 
+def plot(table: pd.DataFrame, path: Path) -> None:
+    """Bars of core-us per particle-step per (model, sigma), one panel per rank count; the hatched part is Pair."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    mean = table.groupby(["np", "model", "sigma"], as_index=False)[["us_per_particle_step", "pair_fraction"]].median()
+    ranks = sorted(mean["np"].unique())
+    fig, axes = plt.subplots(1, len(ranks), figsize=(5.5 * len(ranks), 4.2), squeeze=False)
+    colours = dict(sphere="C2", stock="C1", addon="C0")
+    for ax, np_ in zip(axes[0], ranks):
+        part = mean[mean["np"] == np_].sort_values(["sigma", "model"])
+        labels = [f"{m}\nσ {s:g}" for m, s in zip(part["model"], part["sigma"])]
+        x = range(len(part))
+        total = part["us_per_particle_step"].to_numpy()
+        pair = total * part["pair_fraction"].to_numpy()
+        ax.bar(x, total, color=[colours.get(m, "C7") for m in part["model"]], alpha=0.45)
+        ax.bar(x, pair, color=[colours.get(m, "C7") for m in part["model"]], hatch="//", label="Pair")
+        ax.set_xticks(list(x))
+        ax.set_xticklabels(labels, fontsize=8)
+        ax.set_yscale("log")
+        ax.set_ylabel("core-µs per particle-step (hatched: Pair)")
+        ax.set_title(f"{table['scene'].iloc[0]}, N = {int(table['atoms'].max())}, np {np_}")
+        ax.grid(True, axis="y", which="both", alpha=0.3)
+    fig.suptitle(f"tests/bench/scene_bench.py: medians over {table['repeat'].nunique()} repeat(s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scene", choices=["packing", "drum"], default="packing")
@@ -142,7 +174,13 @@ def main() -> None:
     parser.add_argument("--rotate", type=float, default=0.02, help="drum: rotation time (s), the timed stage")
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--csv", type=Path, default=None, help="default docs/bench/scene_bench_<scene>.csv")
+    parser.add_argument("--plot-only", action="store_true", help="redraw the chart of an existing --csv, run nothing")
     args = parser.parse_args()
+    if args.plot_only:
+        if args.csv is None or not args.csv.exists():
+            sys.exit("--plot-only needs an existing --csv")
+        plot(pd.read_csv(args.csv), args.csv.with_suffix(".png"))
+        return
     packing = args.scene == "packing"
     args.fill = args.fill if args.fill is not None else (0.15 if packing else 0.4)
     args.settle = args.settle if args.settle is not None else (0.05 if packing else 0.1)
@@ -164,6 +202,7 @@ def main() -> None:
     table = pd.DataFrame(rows)
     args.csv.parent.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.csv, index=False)
+    plot(table, args.csv.with_suffix(".png"))
     report(table, args)
 
 

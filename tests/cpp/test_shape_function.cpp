@@ -138,6 +138,26 @@ TEST(MeanCurvature, SpheroidPolesAndEquatorMatchAnalyticValues) {
   EXPECT_NEAR(meanCurvatureBody(makeShape(0.3, 0.3, 0.3, 2, 2), {0.1, 0.2, 0.2}), 1.0 / 0.3, 1e-12);
 }
 
+TEST(MeanCurvature, EllipsoidCurvatureGradientMatchesFiniteDifferences) {
+  // The closed form of the sphere and ellipsoid paths against central differences of meanCurvatureBody
+  // (h = 1e-5, truncation ~1e-10 here), at surface points and off the surface (scaled level sets).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
+  for (int k = 0; k < 200; ++k) {
+    const Shape s = k % 10 == 0 ? makeShape(0.7, 0.7, 0.7, 2, 2) : makeShape(axis(rng), axis(rng), axis(rng), 2, 2);
+    const Vec3 dir{u(rng), u(rng), u(rng)};
+    const Vec3 x = scale(rng) * supportPointBody(s, dir);
+    const Vec3 analytic = detail::meanCurvatureGradientBody(s, x);
+    const double h = 1e-5;
+    for (int d = 0; d < 3; ++d) {
+      Vec3 e;
+      e[d] = h;
+      const double fd = (meanCurvatureBody(s, x + e) - meanCurvatureBody(s, x - e)) / (2 * h);
+      EXPECT_NEAR(analytic[d], fd, 1e-6 * (1.0 + std::fabs(fd))) << "shape " << k << " component " << d;
+    }
+  }
+}
+
 TEST(MeanCurvature, FlatFaceCurvatureVanishesAndIsCapped) {
   const Shape cube = makeShape(1.0, 1.0, 1.0, 10.0, 10.0);
   const double K = meanCurvatureBody(cube, {0, 0, 1});  // centre of a face: locally flat
