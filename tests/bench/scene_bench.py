@@ -1,7 +1,7 @@
 """Time per particle-step of whole scenes, stock against the add-on, measured side by side.
 
     .venv/bin/python tests/bench/scene_bench.py [--scene packing|drum] [--np 1 2] [--sigma 0.5 1 1.5 3]
-                                                [--N 1000] [--n 2 2.001] [--repeats 1] [--csv docs/bench/scene_bench_<scene>.csv]
+                                                [--N 1000] [--n 2 2.001] [--drum-wall mesh primitive] [--repeats 1] [--csv docs/bench/scene_bench_<scene>.csv]
     .venv/bin/python tests/bench/scene_bench.py --plot-only --csv docs/bench/scene_bench_<scene>.csv
 
 Scenes (the timed stage is the last `run`; LIGGGHTS's own "Loop time" line and its Pair / Neigh /
@@ -16,7 +16,8 @@ Comm / Other breakdown):
 Models: `sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`.
 `--n 2 2.001` adds runs of the superquadric models with blockiness 2.001, labelled e.g. `addon n2.001`:
 a negligible change of shape that takes the add-on off its sphere and ellipsoid paths, so the
-ratio to `addon` is what those fast paths save.
+ratio to `addon` is what those fast paths save. `--drum-wall mesh primitive` likewise adds drum runs
+against the analytic cylinder (`drum_wall primitive`), labelled e.g. `addon primitive`.
 The runs of one repeat are interleaved, so that a slow spell on this shared machine hits all
 models alike; ratios are taken per repeat and their median printed, with the targets of the
 tracker issue. The chart (the CSV's name with .png) shows the cost per particle-step of every run,
@@ -61,20 +62,21 @@ def run_deck(deck: str, variables: dict, np_: int, cwd: str) -> str:
     return proc.stdout
 
 
-def prepared_drum(model: str, sigma: float, n: float, args) -> Path:
-    """The directory holding a settled drum bed for this model, sigma and n (filled once, then reused)."""
-    out = DRUM_CACHE / (f"{model}_sigma{sigma:g}_N{args.N}_dt{args.dt_fraction:g}" + (f"_n{n:g}" if n != 2 else ""))
+def prepared_drum(model: str, sigma: float, n: float, wall: str, args) -> Path:
+    """The directory holding a settled drum bed for this model, sigma, n and wall (filled once, then reused)."""
+    out = DRUM_CACHE / (f"{model}_sigma{sigma:g}_N{args.N}_dt{args.dt_fraction:g}" + (f"_n{n:g}" if n != 2 else "")
+                        + (f"_{wall}" if wall != "mesh" else ""))
     if not (out / "settled.restart").exists():
         out.mkdir(parents=True, exist_ok=True)
         print(f"  preparing the drum bed {out.name} (untimed)", flush=True)
         # the deck always ends with the rotate stage; 1e-9 revolutions make it one step (0 divides by 0)
-        run_deck("in.drum_periodic", dict(DRUM, model=model, sigma=sigma, n=n, N=args.N, out=out,
+        run_deck("in.drum_periodic", dict(DRUM, model=model, sigma=sigma, n=n, drum_wall=wall, N=args.N, out=out,
                                           dt_fraction=args.dt_fraction, fill_time=args.fill,
                                           settle_time=args.settle, revolutions=1e-9), 1, str(out))
     return out
 
 
-def run_scene(scene: str, model: str, sigma: float, n: float, np_: int, args) -> dict:
+def run_scene(scene: str, model: str, sigma: float, n: float, wall: str, np_: int, args) -> dict:
     with tempfile.TemporaryDirectory() as scratch:
         if scene == "packing":
             width = 0.03 * (args.N / 1000) ** 0.5
@@ -82,10 +84,10 @@ def run_scene(scene: str, model: str, sigma: float, n: float, np_: int, args) ->
                                                  dt_fraction=args.dt_fraction, fill_time=args.fill,
                                                  settle_time=args.settle), np_, scratch)
         else:
-            bed = prepared_drum(model, sigma, n, args)
+            bed = prepared_drum(model, sigma, n, wall, args)
             # a rotation of --rotate seconds from the settled bed; its only dump is the first frame
             stdout = run_deck("in.drum_periodic", dict(
-                DRUM, model=model, sigma=sigma, n=n, start="rotate", out=bed, dt_fraction=args.dt_fraction,
+                DRUM, model=model, sigma=sigma, n=n, drum_wall=wall, start="rotate", out=bed, dt_fraction=args.dt_fraction,
                 revolutions=args.rotate * DRUM["rpm"] / 60.0, dump_every_s=1e3), np_, scratch)
     loops = LOOP.findall(stdout)
     if not loops:
@@ -94,7 +96,8 @@ def run_scene(scene: str, model: str, sigma: float, n: float, np_: int, args) ->
     tail = stdout[stdout.rfind("Loop time of"):]
     sections = {name.lower(): float(value) for name, value in SECTION.findall(tail)}
     particle_steps = int(steps) * int(atoms)
-    row = dict(scene=scene, model=model if n == 2 else f"{model} n{n:g}", sigma=sigma, n=n, np=np_, atoms=int(atoms), steps=int(steps),
+    label = model + (f" n{n:g}" if n != 2 else "") + (f" {wall}" if wall != "mesh" else "")
+    row = dict(scene=scene, model=label, sigma=sigma, n=n, drum_wall=wall, np=np_, atoms=int(atoms), steps=int(steps),
                loop_s=float(seconds), us_per_particle_step=1e6 * float(seconds) / particle_steps * np_)
     for name in ("pair", "neigh", "comm", "other"):
         row[f"{name}_fraction"] = sections.get(name, float("nan")) / float(seconds)
@@ -119,7 +122,7 @@ def report(table: pd.DataFrame, args) -> None:
                 parts.append(f"addon/sphere {verdict(statistics.median(group['addon'] / group['sphere']), TARGET_SPHERE_RATIO, True)}")
             if "stock" in group.columns:
                 parts.append(f"stock/sphere {statistics.median(group['stock'] / group['sphere']):.2f}")
-        for other in (c for c in group.columns if c.startswith("addon n") and "addon" in group.columns):
+        for other in (c for c in group.columns if c.startswith("addon ") and "addon" in group.columns):
             parts.append(f"{other}/addon {statistics.median(group[other] / group['addon']):.2f}")
         if parts:
             print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
@@ -172,6 +175,8 @@ def main() -> None:
     parser.add_argument("--sigma", type=float, nargs="+", default=[0.5, 1.0, 1.5, 3.0])
     parser.add_argument("--models", nargs="+", default=["sphere", "stock", "addon"])
     parser.add_argument("--N", type=int, default=1000)
+    parser.add_argument("--drum-wall", nargs="+", choices=["mesh", "primitive"], default=["mesh"],
+                        help="drum: the STL shell and/or the analytic cylinder")
     parser.add_argument("--n", type=float, nargs="+", default=[2.0],
                         help="blockiness of the superquadric models (2: spheroids; 2.001 leaves the fast paths)")
     parser.add_argument("--dt-fraction", type=float, default=0.1, help="dt / Rayleigh time, every stage")
@@ -195,12 +200,13 @@ def main() -> None:
     if not LIGGGHTS.exists():
         sys.exit(f"{LIGGGHTS} is missing: run `make liggghts` first")
 
-    jobs = [(m, s, n, p) for p in args.np for s in args.sigma for n in args.n for m in args.models
+    walls = args.drum_wall if args.scene == "drum" else ["mesh"]
+    jobs = [(m, s, n, w, p) for p in args.np for s in args.sigma for n in args.n for w in walls for m in args.models
             if m != "sphere" or (s == 1.0 and n == 2.0)]
     rows = []
     for repeat in range(args.repeats):
-        for model, sigma, n, np_ in jobs:
-            row = run_scene(args.scene, model, sigma, n, np_, args)
+        for model, sigma, n, wall, np_ in jobs:
+            row = run_scene(args.scene, model, sigma, n, wall, np_, args)
             row["repeat"] = repeat
             rows.append(row)
             print(f"  {row['model']:6s} sigma {sigma:4.2f} np {np_}: {row['us_per_particle_step']:.3f} us per particle-step, "
