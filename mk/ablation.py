@@ -7,18 +7,22 @@
 
 The demo drum (mk/demo.sh: 300 spheroids sigma = 1.5, D = 100 mm periodic slice L = 20 mm, E = 5 MPa,
 40 rpm), shortened to 2 revolutions (3 s; the erf fit of eq. 11 still sees the curve rise to its
-plateau). Two families:
+plateau). Three families:
 
 * ``ablation``: the add-on model with one sub-model swapped to stock (surface, normal, tangential,
   rolling; inputs/lib/model_abl_*.in), plus all add-on and all stock. hertz/curvature needs
   surface superquadric/midway, so the stock-surface variant also has stock hertz (and
   rollingEffectiveRadius on, which cdt/curvature needs with the stock surface).
+* ``noise``: the all add-on run with another insertion seed. Its change against the reference is the
+  run-to-run scatter that the per-run intervals (fit and frame scatter) leave out: the noise floor
+  against which every swap and reduction is read.
 * ``reduction``: the all add-on run (the reference) with one reduction each: E 10 MPa / 100 MPa / 1 GPa
   at their own Rayleigh dt, slice length (L = 10 mm with 150 particles, and L = 40 mm with 600), particle
   count (150 particles of 2^(1/3) x the size: same fill), the analytic drum (primitive zcylinder)
   instead of the STL mesh, the sphere paths (sigma = 1: add-on atom style superquadric/midway, whose
   spheres are solved in closed form; stock atom_style sphere with the add-on's friction laws) and the
-  ellipsoid path (n = 2.001 forces the add-on's general superquadric path, a negligible change of shape).
+  ellipsoid path (n = 2.001 forces the add-on's general superquadric path, a negligible change of shape),
+  and the plain Hertz force instead of the energy-consistent one (energyConsistent off).
 
 Each job runs through mk/study.py's machinery (run_deck, analyse, run_job: a job is done when its
 result.json exists; a job whose bed is settled resumes at the rotate stage). Results go to
@@ -80,6 +84,7 @@ def jobs() -> list[AblationJob]:
     coarse = round(0.002 * 2 ** (1 / 3), 6)
     return [
         job("ablation", REFERENCE, "all add-on (reference)"),
+        job("noise", "addon_seed2", "all add-on, another insertion seed", seed=15485863),
         job("ablation", "stock_surface", "surface stock (needs stock hertz too)", model="abl_surface"),
         job("ablation", "stock_normal", "normal stock (hertz)", model="abl_normal"),
         job("ablation", "stock_tangential", "tangential stock (history)", model="abl_tangential"),
@@ -92,6 +97,8 @@ def jobs() -> list[AblationJob]:
         job("reduction", "sphere_midway", "spheres, add-on sphere path", sigma=1.0),
         job("reduction", "sphere_granular", "spheres, atom_style sphere", sigma=1.0, model="sphere_addon"),
         job("reduction", "general_path", "n = 2.001 (no ellipsoid path)", n=2.001),
+        job("reduction", "plain_force", "plain force (energyConsistent off)",
+            contact_settings="curvatureCapFactor 10 energyConsistent off"),
         job("reduction", "L0.04", "slice L = 40 mm (600 particles)", L=0.04, N=600),
         job("reduction", "E1e8", "E = 100 MPa", E=1e8),
         job("reduction", "E1e9", "E = 1 GPa (paper; ~14x the reference's cost)", E=1e9),
@@ -189,7 +196,7 @@ def plot(table, path: Path) -> None:
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5.2))
     for _, row in table.iterrows():
-        colour = "k" if row["name"] == REFERENCE else ("C0" if row["family"] == "reduction" else "C1")
+        colour = {"reduction": "C0", "ablation": "C1", "noise": "0.5"}[row["family"]] if row["name"] != REFERENCE else "k"
         error, half = 100 * row["scene_error"], 100 * row["scene_error_ci95"]
         left.errorbar(row["cpu_time_s"], error, yerr=[[min(half, error)], [half]], fmt="o", color=colour,
                       capsize=3)
@@ -200,7 +207,7 @@ def plot(table, path: Path) -> None:
     left.set_xlabel("CPU time of the job, np 1 (s)")
     left.set_ylabel("whole-scene error against the all add-on run (%)\nRMS of the relative changes of "
                     "R_m, repose angle, E_t, E_r")
-    left.set_title("accuracy against cost (blue: reductions, orange: ablation)")
+    left.set_title("accuracy against cost (blue: reductions, orange: ablation, grey: another seed)")
     left.grid(True, which="both", alpha=0.3)
     markers = dict(R_m="o", repose="s", E_t="^", E_r="v")
     order = list(table["name"])
@@ -258,7 +265,7 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
     if REFERENCE in set(table["name"]):
         table = compare(table, table[table["name"] == REFERENCE].iloc[0].to_dict())
     for family, filename in (("ablation", "ablation_results.csv"), ("reduction", "model_reduction_results.csv")):
-        part = table[(table["family"] == family) | (table["name"] == REFERENCE)]
+        part = table[(table["family"] == family) | (table["name"] == REFERENCE) | (table["family"] == "noise")]
         part.to_csv(docs / filename, index=False, float_format="%.6g")
     if REFERENCE in set(table["name"]) and len(table) > 1:
         plot(table, docs / "model_reduction_accuracy_vs_time.png")
