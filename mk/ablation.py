@@ -84,12 +84,12 @@ def jobs() -> list[AblationJob]:
     coarse = round(0.002 * 2 ** (1 / 3), 6)
     return [
         job("ablation", REFERENCE, "all add-on (reference)"),
-        job("noise", "addon_seed2", "all add-on, another insertion seed", seed=15485863),
         job("ablation", "stock_surface", "surface stock (needs stock hertz too)", model="abl_surface"),
         job("ablation", "stock_normal", "normal stock (hertz)", model="abl_normal"),
         job("ablation", "stock_tangential", "tangential stock (history)", model="abl_tangential"),
         job("ablation", "stock_rolling", "rolling stock (cdt)", model="abl_rolling"),
         job("ablation", "stock", "all stock", model="stock"),
+        job("noise", "addon_seed2", "all add-on, another insertion seed", seed=15485863),
         job("reduction", "E1e7", "E = 10 MPa", E=1e7),
         job("reduction", "L0.01", "slice L = 10 mm (150 particles)", L=0.01, N=150),
         job("reduction", "N150", "150 particles of 1.26 x size", N=150, r_eq=coarse),
