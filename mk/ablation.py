@@ -207,7 +207,7 @@ def plot(table, path: Path) -> None:
     left.set_xlabel("CPU time of the job, np 1 (s)")
     left.set_ylabel("whole-scene error against the all add-on run (%)\nRMS of the relative changes of "
                     "R_m, repose angle, E_t, E_r")
-    left.set_title("accuracy against cost (blue: reductions, orange: ablation, grey: another seed)")
+    left.set_title("blue: reductions, orange: ablation, grey: another seed", fontsize=10)
     left.grid(True, which="both", alpha=0.3)
     markers = dict(R_m="o", repose="s", E_t="^", E_r="v")
     order = list(table["name"])
@@ -223,7 +223,7 @@ def plot(table, path: Path) -> None:
     right.legend(fontsize=8)
     right.grid(True, axis="y", alpha=0.3)
     fig.suptitle(f"Demo drum (300 spheroids sigma 1.5, D 100 mm, L 20 mm, 40 rpm, {BASE['revolutions']} rev.): "
-                 "each run once, one seed; intervals are fit / frame-scatter intervals")
+                 "one seed per job and one seed replicate; intervals are fit / frame-scatter intervals")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
