@@ -35,7 +35,6 @@ robust against the other load of a shared machine) and wall times.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import re
@@ -273,16 +272,7 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    commands = parser.add_subparsers(dest="command", required=True)
-    for name in ("list", "run", "run-one", "aggregate"):
-        sub = commands.add_parser(name)
-        if name in ("run", "run-one"):
-            sub.add_argument("--np", type=int, default=1, help="MPI ranks per job (default 1)")
-        if name == "run":
-            sub.add_argument("--only", nargs="+", metavar="NAME", help="run only these jobs (see list)")
-        if name == "run-one":
-            sub.add_argument("--index", type=int, required=True)
+    parser, _ = study.job_list_parser(__doc__, default_np=1)
     args = parser.parse_args(argv)
     items = jobs()
     if args.command == "list":
@@ -290,21 +280,15 @@ def main(argv=None) -> None:
             done = "done" if (RESULTS / item.name / "result.json").exists() else "-"
             print(f"{index:3d} {item.name:18s} {item.study:9s} {done:5s} {item.what}")
     elif args.command == "run":
-        unknown = set(args.only or []) - {item.name for item in items}
-        if unknown:
-            parser.error(f"unknown job(s): {', '.join(sorted(unknown))}; see `list`")
-        for item in items:
-            if not args.only or item.name in args.only:
-                try:
-                    run_one(item, args.np)
-                except Exception as err:  # a failed job must not stop the list; its folder keeps the logs
-                    print(f"ablation: {item.name}: FAILED ({err}); see {RESULTS / item.name}/screen.txt", flush=True)
-                    continue
-                aggregate()
+        for item in study.selected_jobs(parser, items, args):
+            try:
+                run_one(item, args.np)
+            except Exception as err:  # a failed job must not stop the list; its folder keeps the logs
+                print(f"ablation: {item.name}: FAILED ({err}); see {RESULTS / item.name}/screen.txt", flush=True)
+                continue
+            aggregate()
     elif args.command == "run-one":
-        if not 0 <= args.index < len(items):
-            parser.error(f"--index must be in 0..{len(items) - 1}, got {args.index}")
-        run_one(items[args.index], args.np)
+        run_one(study.selected_jobs(parser, items, args)[0], args.np)
     else:
         aggregate()
 

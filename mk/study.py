@@ -195,40 +195,49 @@ cd {REPO}
 """
 
 
-def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def job_list_parser(description: str, default_np: int, extra_commands=()):
+    """The command line of a resumable job list: list, run [--only NAME ...], run-one --index K, aggregate,
+    each with --np where it runs jobs, plus `extra_commands`. Returns the parser and its subparsers by name."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True)
-    for name in ("list", "run", "run-one", "slurm", "aggregate"):
-        sub = commands.add_parser(name)
+    subs = {name: commands.add_parser(name) for name in ("list", "run", "run-one", *extra_commands, "aggregate")}
+    for name in ("run", "run-one"):
+        subs[name].add_argument("--np", type=int, default=default_np, help=f"MPI ranks per job (default {default_np})")
+    subs["run"].add_argument("--only", nargs="+", metavar="NAME", help="run only these jobs (see list)")
+    subs["run-one"].add_argument("--index", type=int, required=True)
+    return parser, subs
+
+
+def selected_jobs(parser, jobs: list, args) -> list:
+    """The jobs `run` (in list order, those of --only if given) or `run-one` (--index) stands for; a name or
+    an index the list does not have is a usage error."""
+    if args.command == "run-one":
+        if not 0 <= args.index < len(jobs):
+            parser.error(f"--index must be in 0..{len(jobs) - 1}, got {args.index}")
+        return [jobs[args.index]]
+    unknown = set(args.only or []) - {job.name for job in jobs}
+    if unknown:
+        parser.error(f"unknown job(s): {', '.join(sorted(unknown))}; see `list`")
+    return [job for job in jobs if not args.only or job.name in args.only]
+
+
+def main(argv=None) -> None:
+    parser, subs = job_list_parser(__doc__, default_np=2, extra_commands=("slurm",))
+    for sub in subs.values():
         sub.add_argument("--scale", choices=SCALES, default="demo")
-        if name in ("run", "run-one"):
-            sub.add_argument("--np", type=int, default=2, help="MPI ranks per job")
-        if name == "run":
-            sub.add_argument("--only", nargs="+", metavar="NAME", help="run only these jobs (see list)")
-        if name == "run-one":
-            sub.add_argument("--index", type=int, required=True)
-        if name == "slurm":
-            sub.add_argument("--ntasks", type=int, default=32)
-            sub.add_argument("--time", default="48:00:00")
-            sub.add_argument("-o", "--output", required=True)
+    subs["slurm"].add_argument("--ntasks", type=int, default=32)
+    subs["slurm"].add_argument("--time", default="48:00:00")
+    subs["slurm"].add_argument("-o", "--output", required=True)
     args = parser.parse_args(argv)
     jobs = jobs_for(args.scale)
     if args.command == "list":
         for index, job in enumerate(jobs):
             print(f"{index:3d} {job.name:40s} {job.study}")
-    elif args.command == "run":
-        names = {job.name for job in jobs}
-        unknown = set(args.only or []) - names
-        if unknown:
-            parser.error(f"unknown job(s): {', '.join(sorted(unknown))}; see `list`")
-        for job in jobs:
-            if not args.only or job.name in args.only:
-                run_job(job, args.scale, args.np)
-        aggregate(args.scale)
-    elif args.command == "run-one":
-        if not 0 <= args.index < len(jobs):
-            parser.error(f"--index must be in 0..{len(jobs) - 1}, got {args.index}")
-        run_job(jobs[args.index], args.scale, args.np)
+    elif args.command in ("run", "run-one"):
+        for job in selected_jobs(parser, jobs, args):
+            run_job(job, args.scale, args.np)
+        if args.command == "run":
+            aggregate(args.scale)
     elif args.command == "slurm":
         Path(args.output).write_text(slurm_script(args.scale, args.ntasks, args.time))
         print(f"study: wrote {args.output} ({len(jobs)} array tasks)")

@@ -145,3 +145,11 @@ def test_analyser_adds_scene_metrics_and_cost_to_the_study_result(tmp_path):
     assert result["rotate_loop_s"] == 7.5 and result["wall_time_s"] == 10.0
     assert result["cpu_time_s"] >= 0 and result["resumed_at_rotate"] is False
     json.dumps(result)  # result.json must be writable
+
+
+@pytest.mark.parametrize("argv, message", [(["run", "--only", "addon", "no_such_job"], "unknown job.*no_such_job"),
+                                           (["run-one", "--index", "99"], r"--index must be in 0\.\.\d+, got 99")])
+def test_bad_job_selection_is_a_usage_error_naming_it(argv, message, capsys):
+    with pytest.raises(SystemExit):
+        ablation.main(argv)
+    assert re.search(message, capsys.readouterr().err)
