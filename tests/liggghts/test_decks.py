@@ -62,6 +62,16 @@ def test_drum_resumes_from_the_filled_bed(liggghts, tmp_path):
     assert len(read_last_frame(sorted(out.glob("dump.*.txt"))[-1])) == 40
 
 
+def test_resumed_drum_splits_the_bed_by_vertical_planes(liggghts, tmp_path):
+    """A bed settled on 1 rank and resumed on 2 keeps the deck's processor grid (procs = * 1 1),
+    not LIGGGHTS's own choice, a horizontal plane that put a settled bed on one rank."""
+    out = tmp_path / "out"
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, **TINY_DRUM, **sigma_for("stock"))
+    resumed = liggghts(INPUTS / "in.drum_periodic", np=2, root=REPO, out=out, start="rotate", **TINY_DRUM,
+                       **sigma_for("stock"))
+    assert re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", resumed.stdout) == [("2", "1", "1")]
+
+
 @pytest.mark.parametrize("np_ranks", [1, 2])
 @pytest.mark.parametrize("model", ["stock", "addon"])  # sigma = 2: model sphere does not apply
 def test_drum_validation_runs_closed_drum(liggghts, tmp_path, model, np_ranks):
