@@ -73,7 +73,7 @@ ablation: liggghts
 # BENCH_ARGS=--quick runs a smoke-test size; other arguments: python tests/bench/<script>.py --help.
 BENCH_ARGS ?=
 # (no `deps` prerequisite: it only needs mpicxx and the venv, which `make deps` installs once)
-bench-build: $(BUILD)/.fetched
+bench-build: $(BUILD)/.patched
 	@$(MAKE) --no-print-directory -f tests/bench/bench.mk SRC_DIR=$(LIGGGHTS_ROOT)/src OUT_DIR=$(BUILD)/bench
 
 bench-contact: bench-build

@@ -10,6 +10,10 @@ ADDON   := liggghts_src_patch/addon
 CXX      := mpicxx
 CPPFLAGS := -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -I$(BENCH) -I$(ADDON) -I$(SRC_DIR) -isystem /usr/include/eigen3
 CXXFLAGS := -O2 -std=c++17 -ffunction-sections
+# -MMD: every object depends on the LIGGGHTS headers it includes. The patches change contact_interface.h
+# (SurfacesIntersectData); objects compiled on both sides of that change disagree on its layout, and stock
+# then reads its velocities and masses from the wrong offsets (a warm start that changed from run to run).
+DEPFLAGS := -MMD -MP
 # Stock's helpers that report through LAMMPS_NS::Error are never called here; dropping their sections
 # keeps the benchmark free of the rest of LIGGGHTS.
 LDFLAGS  := -Wl,--gc-sections
@@ -21,16 +25,18 @@ $(OUT_DIR)/contact_bench: $(OUT_DIR)/contact_bench.o $(STOCK_OBJS)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) -o $@ $^
 
 $(OUT_DIR)/contact_bench.o: $(BENCH)/contact_bench.cpp $(BENCH)/bench.mk $(BENCH)/stock_solver_knobs.h $(wildcard $(ADDON)/superquadric_midway_*.h) | $(OUT_DIR)
-	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -Wall -Wextra -Wno-unused-parameter -Wno-cast-function-type -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -Wall -Wextra -Wno-unused-parameter -Wno-cast-function-type $(DEPFLAGS) -c $< -o $@
 
 $(OUT_DIR)/stock_contact_solver.cpp: $(SRC_DIR)/math_extra_liggghts_superquadric.cpp $(BENCH)/expose_stock_knobs.sh | $(OUT_DIR)
 	sh $(BENCH)/expose_stock_knobs.sh $< $@
 
 $(OUT_DIR)/stock_contact_solver.o: $(OUT_DIR)/stock_contact_solver.cpp $(BENCH)/stock_solver_knobs.h $(BENCH)/bench.mk
-	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(STOCK_FLAGS) -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(STOCK_FLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(OUT_DIR)/%.o: $(SRC_DIR)/%.cpp $(BENCH)/bench.mk | $(OUT_DIR)
-	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -w -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -w $(DEPFLAGS) -c $< -o $@
 
 $(OUT_DIR):
 	mkdir -p $@
+
+-include $(wildcard $(OUT_DIR)/*.d)
