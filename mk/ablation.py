@@ -131,11 +131,21 @@ def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
     return result
 
 
-class Analyser:
-    """study.run_job's analyse hook: study.analyse (R_m) plus the scene metrics and the cost."""
+CPU_SEGMENTS = "cpu_segments.txt"  # per job: CPU seconds of each earlier, interrupted invocation
 
-    def __init__(self):
+
+def earlier_cpu(job_dir: Path) -> float:
+    path = job_dir / CPU_SEGMENTS
+    return sum(float(line) for line in path.read_text().split()) if path.exists() else 0.0
+
+
+class Analyser:
+    """study.run_job's analyse hook: study.analyse (R_m) plus the scene metrics and the cost. A job continued
+    from a checkpoint also counts the CPU time of its interrupted invocations (CPU_SEGMENTS)."""
+
+    def __init__(self, cpu_before: float = 0.0):
         self.cpu_start = children_cpu()
+        self.cpu_before = cpu_before
         self.resumed = False
 
     def __call__(self, job: AblationJob, job_dir: Path, wall_time: float) -> dict:
@@ -144,15 +154,22 @@ class Analyser:
         dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
         loops = loop_times(job_dir / "log.liggghts")
         result.update(scene_metrics(frames, dt), family=job.study, what=job.what, dt=dt,
-                      cpu_time_s=children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
+                      cpu_time_s=self.cpu_before + children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
                       rotate_loop_s=loops[-1] if loops else float("nan"), load_average_1min=os.getloadavg()[0])
         return result
 
 
 def run_one(item: AblationJob, np_ranks: int) -> None:
-    analyser = Analyser()
-    analyser.resumed = (RESULTS / item.name / "settled.restart").exists()
-    study.run_job(item, "demo", np_ranks, folder=RESULTS, analyse_job=analyser)
+    job_dir = RESULTS / item.name
+    analyser = Analyser(cpu_before=earlier_cpu(job_dir))
+    analyser.resumed = (job_dir / "settled.restart").exists()
+    try:
+        study.run_job(item, "demo", np_ranks, folder=RESULTS, analyse_job=analyser)
+    except BaseException:  # stopped or failed: keep its CPU time for the continued run
+        if job_dir.exists():
+            with open(job_dir / CPU_SEGMENTS, "a") as segments:
+                segments.write(f"{children_cpu() - analyser.cpu_start:.3f}\n")
+        raise
 
 
 # ---------------------------------------------------------------- aggregate

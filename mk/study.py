@@ -99,14 +99,24 @@ def mpi_env() -> dict:
     return env
 
 
+def resume_point(job_dir: Path) -> str:
+    """The drum deck's `start` for a job folder: ``continue`` from the latest rotating.*.restart checkpoint
+    (the frames dumped so far stay), else ``rotate`` from settled.restart (the frames of an interrupted
+    rotation without a checkpoint are removed), else ``fill``."""
+    if any(job_dir.glob("rotating.*.restart")):
+        return "continue"
+    if (job_dir / "settled.restart").exists():
+        for stale in job_dir.glob("dump.*.txt"):
+            stale.unlink()
+        return "rotate"
+    return "fill"
+
+
 def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
     variables = dict(job.variables, root=REPO, out=job_dir)
     if job.deck == "in.drum_periodic":
         variables["mesh"] = mesh_for(job, job_dir)
-        if (job_dir / "settled.restart").exists():
-            variables["start"] = "rotate"
-        for stale in job_dir.glob("dump.*.txt"):  # from an interrupted rotate stage
-            stale.unlink()
+        variables["start"] = resume_point(job_dir)
     command = ["mpirun", "-np", str(np_ranks), str(REPO / "build" / "liggghts"),
                "-in", str(REPO / "inputs" / job.deck), "-log", str(job_dir / "log.liggghts")]
     for key, value in variables.items():

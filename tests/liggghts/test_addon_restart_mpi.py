@@ -127,6 +127,20 @@ def test_restart_midway_damped_contact_reproduces_uninterrupted_run(liggghts, tm
     assert split < 1e-10
 
 
+@pytest.mark.parametrize("model", [ADDON, STOCK])
+def test_restart_midway_frictional_contact_across_a_periodic_boundary_reproduces_uninterrupted_run(
+        liggghts, tmp_path, model):
+    # The same pair centred on the periodic boundary x = 0.05, so each body meets the other's periodic image:
+    # its tangential spring has to come back from the restart file across the boundary as well.
+    a, b, _, at_restart = restart_runs(liggghts, tmp_path, "periodic", contact_model=model, restitution_fix=1,
+                                       Cn=0, mu=0.5, boundary_x="p", centre_x=0.05)
+    assert_mid_contact(at_restart)
+    assert (at_restart.x.abs() > 0.045).all(), f"the bodies sit at the boundary: x = {at_restart.x.values}"
+    err = relative_difference(a, b)
+    print(f"\n{model}: restart across a periodic boundary vs uninterrupted: {err:.3e}")
+    assert err < 1e-10
+
+
 def test_restart_stock_superquadric_undamped_frictional_contact_for_comparison(liggghts, tmp_path):
     # Stock `surface superquadric` keeps its previous contact point (absolute coordinates) in the history and
     # re-solves it in the setup of the second run from there; its iteration is not converged to round-off,

@@ -1,5 +1,6 @@
 """Every deck in inputs/ runs at tiny scale with np 1 and np 2 and each model value."""
 import re
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -70,6 +71,74 @@ def test_resumed_drum_splits_the_bed_by_vertical_planes(liggghts, tmp_path):
     resumed = liggghts(INPUTS / "in.drum_periodic", np=2, root=REPO, out=out, start="rotate", **TINY_DRUM,
                        **sigma_for("stock"))
     assert re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", resumed.stdout) == [("2", "1", "1")]
+
+
+def checkpoint_step(path):
+    return int(path.name.split(".")[1])
+
+
+def sorted_frame(path):
+    return read_last_frame(path).sort_values("id").reset_index(drop=True)
+
+
+def largest_relative_difference(a, b):
+    """max over x, v, omega of max |a - b| / max |a| (dump custom prints 6 significant digits)."""
+    assert (a["id"] == b["id"]).all()
+    columns = ("x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
+    return max(float((a[c] - b[c]).abs().max() / a[c].abs().max()) for c in columns)
+
+
+@pytest.mark.parametrize("drum_wall", [
+    "mesh",
+    pytest.param("primitive", marks=pytest.mark.xfail(strict=True, reason=(
+        "known: on the analytic drum a contact's tangential force differs after the continue (6.9e-3 relative "
+        "after 4 steps here, with both sliding frictions on; each friction alone continues exactly); the cause "
+        "is not found"))),
+])
+def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts, tmp_path, drum_wall):
+    """A rotation stopped after its first checkpoint and continued with `-var start continue` goes on as the
+    uninterrupted one: the drum's angle, the contact histories, the midway warm starts and the forces of the
+    checkpoint step come back from rotating.<step>.restart. Landed particles (fill 0.12 s), two checkpoints,
+    continued from the first."""
+    deck = dict(TINY_DRUM, fill_time=0.12, revolutions=0.02, checkpoint_every_s=0.01, drum_wall=drum_wall,
+                **sigma_for("addon"))
+    whole, stopped = tmp_path / "whole", tmp_path / "stopped"
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=whole, model="addon", **deck)
+    checkpoints = sorted(whole.glob("rotating.*.restart"), key=checkpoint_step)
+    assert len(checkpoints) == 2
+    shutil.copytree(whole, stopped)
+    first = checkpoint_step(checkpoints[0])
+    for later in [p for p in stopped.glob("rotating.*.restart") if checkpoint_step(p) > first] + \
+                 [p for p in stopped.glob("dump.*.txt") if checkpoint_step(p) > first]:
+        later.unlink()  # what a run killed between the two checkpoints leaves behind
+    continued = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=stopped, model="addon", start="continue", **deck)
+    assert f"rotate: from step {first}" in continued.stdout and "fill:" not in continued.stdout
+    frames = sorted(p for p in whole.glob("dump.*.txt") if checkpoint_step(p) > first)
+    assert len(frames) >= 10
+    # the first frame after the checkpoint (4 steps on) to the dump's rounding; the last (about 1900 steps
+    # on) within 2e-5: the round-off of re-solved wall contacts grows in the collisions (mesh: measured
+    # 2.4e-7 and 2.2e-6; primitive: 6.9e-3 and 7.3e-2)
+    near, far = (largest_relative_difference(sorted_frame(f), sorted_frame(stopped / f.name))
+                 for f in (frames[0], frames[-1]))
+    print(f"\ncontinued vs uninterrupted, {drum_wall}: {near:.2e} after 4 steps, {far:.2e} at the end")
+    assert near <= 2e-6
+    assert far <= 2e-5
+
+
+def test_drum_rejects_a_non_positive_checkpoint_interval(liggghts, tmp_path):
+    proc = liggghts(INPUTS / "in.drum_periodic", check=False, root=REPO, out=tmp_path / "out", checkpoint_every_s=0,
+                    **TINY_DRUM, **sigma_for("stock"))
+    assert proc.returncode != 0
+    assert "ERROR: checkpoint_every_s must be > 0 s (got 0)" in proc.stdout
+
+
+def test_drum_continue_without_a_checkpoint_names_the_pattern(liggghts, tmp_path):
+    out = tmp_path / "out"
+    proc = liggghts(INPUTS / "in.drum_periodic", check=False, root=REPO, out=out, start="continue", **TINY_DRUM,
+                    **sigma_for("stock"))
+    assert proc.returncode != 0
+    assert f"continue: from the latest of {out}/rotating.*.restart" in proc.stdout
+    assert "Found no restart file matching pattern" in proc.stdout + proc.stderr
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])

@@ -137,14 +137,45 @@ def test_analyser_adds_scene_metrics_and_cost_to_the_study_result(tmp_path):
     (tmp_path / "log.liggghts").write_text("Loop time of 5 on 1 procs for 1 steps with 800 atoms\n"
                                            "Loop time of 7.5 on 1 procs for 1 steps with 800 atoms\n")
     job = ablation.jobs()[0]
-    result = ablation.Analyser()(job, tmp_path, 10.0)
+    result = ablation.Analyser(cpu_before=300.0)(job, tmp_path, 10.0)  # 300 s from an interrupted invocation
     assert result["name"] == "addon" and result["family"] == "ablation"
     assert result["mixing_rate_per_s"] == pytest.approx(1.5, rel=0.3)
     assert abs(result["repose_deg"]) < 3.0  # the synthetic bed fills the lower half: flat surface
     assert result["steady_frames"] == 8
     assert result["rotate_loop_s"] == 7.5 and result["wall_time_s"] == 10.0
-    assert result["cpu_time_s"] >= 0 and result["resumed_at_rotate"] is False
+    assert result["cpu_time_s"] >= 300.0 and result["resumed_at_rotate"] is False
     json.dumps(result)  # result.json must be writable
+
+
+def test_an_interrupted_drum_job_resumes_from_its_latest_state(tmp_path):
+    resume_point = ablation.study.resume_point
+    assert resume_point(tmp_path) == "fill"
+    (tmp_path / "settled.restart").write_text("")
+    (tmp_path / "dump.0000000100.txt").write_text("")
+    assert resume_point(tmp_path) == "rotate"
+    assert not (tmp_path / "dump.0000000100.txt").exists(), "a rotation restarted from step 0 re-dumps its frames"
+    (tmp_path / "dump.0000000100.txt").write_text("")
+    (tmp_path / "rotating.100.restart").write_text("")
+    assert resume_point(tmp_path) == "continue"
+    assert (tmp_path / "dump.0000000100.txt").exists(), "a continued rotation keeps the frames before the checkpoint"
+
+
+def test_a_continued_job_counts_the_cpu_time_of_its_interrupted_invocations(tmp_path, monkeypatch):
+    job = ablation.jobs()[0]
+    job_dir = tmp_path / job.name
+    job_dir.mkdir()
+    (job_dir / ablation.CPU_SEGMENTS).write_text("1200.5\n")
+    monkeypatch.setattr(ablation, "RESULTS", tmp_path)
+
+    def stopped(*args, **kwargs):  # the deck run ends without a result: the session stopped it
+        raise RuntimeError("mpirun exited 15")
+
+    monkeypatch.setattr(ablation.study, "run_job", stopped)
+    with pytest.raises(RuntimeError):
+        ablation.run_one(job, 1)
+    segments = (job_dir / ablation.CPU_SEGMENTS).read_text().split()
+    assert len(segments) == 2 and float(segments[0]) == 1200.5 and float(segments[1]) >= 0
+    assert ablation.earlier_cpu(job_dir) == pytest.approx(1200.5 + float(segments[1]))
 
 
 @pytest.mark.parametrize("argv, message", [(["run", "--only", "addon", "no_such_job"], "unknown job.*no_such_job"),
