@@ -96,6 +96,9 @@ def mpi_env() -> dict:
     env = dict(os.environ)
     if os.geteuid() == 0:
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    # Open MPI binds the ranks of every mpirun to cores from core 0 on; two jobs of a job list run side by
+    # side then share core 0 (measured: 50 % each, the second core idle). Unbound, they get a core each.
+    env.setdefault("OMPI_MCA_hwloc_base_binding_policy", "none")
     return env
 
 

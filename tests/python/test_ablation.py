@@ -147,6 +147,13 @@ def test_analyser_adds_scene_metrics_and_cost_to_the_study_result(tmp_path):
     json.dumps(result)  # result.json must be writable
 
 
+def test_job_lists_leave_ranks_unbound_so_side_by_side_jobs_get_a_core_each(monkeypatch):
+    monkeypatch.delenv("OMPI_MCA_hwloc_base_binding_policy", raising=False)
+    assert ablation.study.mpi_env()["OMPI_MCA_hwloc_base_binding_policy"] == "none"
+    monkeypatch.setenv("OMPI_MCA_hwloc_base_binding_policy", "core")
+    assert ablation.study.mpi_env()["OMPI_MCA_hwloc_base_binding_policy"] == "core", "the user's choice stays"
+
+
 def test_an_interrupted_drum_job_resumes_from_its_latest_state(tmp_path):
     resume_point = ablation.study.resume_point
     assert resume_point(tmp_path) == "fill"
