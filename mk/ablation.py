@@ -58,9 +58,10 @@ RESULTS = REPO / "results" / "ablation"
 DOCS = REPO / "docs"
 T_STEADY = 0.75  # s after the start of rotation (half a revolution at 40 rpm) before the means start
 
-# mk/demo.sh's drum, 2 revolutions instead of 3
+# mk/demo.sh's drum, 2 revolutions instead of 3; a checkpoint every 0.1 s of rotation (1/30 of it), so that
+# an interrupted job (E = 1 GPa takes about 4 h of CPU) loses little when it continues
 BASE = dict(model="addon", N=300, r_eq=0.002, sigma=1.5, n=2, D=0.1, L=0.02, E=5e6, rpm=40, revolutions=2,
-            fill_time=0.4, settle_time=0.2, dump_every_s=0.05, thermo_every=20000)
+            fill_time=0.4, settle_time=0.2, dump_every_s=0.05, thermo_every=20000, checkpoint_every_s=0.1)
 REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction's reference
 
 
