@@ -118,7 +118,8 @@ def loop_times(log: Path) -> list[float]:
 
 
 def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
-    """Dynamic angle of repose and kinetic-energy means (with 95 % intervals) over t >= t_steady."""
+    """Dynamic angle of repose and the means of the kinetic energies per unit mass of the bed (J/kg, so that
+    slices and particle counts compare), with 95 % intervals, over t >= t_steady."""
     steady = [frame for frame in frames if frame.step * dt >= t_steady - 1e-12]
     if len(steady) < 2:
         raise ValueError(f"fewer than 2 frames after t = {t_steady} s")
@@ -127,9 +128,17 @@ def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
     for key, values in (("repose_deg", angles["angle_deg"]),):
         result[key], result[f"{key}_low"], result[f"{key}_high"] = mean_ci95(values)
     energies = KineticEnergy(steady, dt=dt).run().results
-    for key, column in (("ke_trans_J", "translational"), ("ke_rot_J", "rotational")):
-        result[key], result[f"{key}_low"], result[f"{key}_high"] = mean_ci95(energies[column])
+    bed_mass = np.array([frame.atoms["mass"].sum() for frame in steady])
+    for key, column in (("ke_trans_J_per_kg", "translational"), ("ke_rot_J_per_kg", "rotational")):
+        result[key], result[f"{key}_low"], result[f"{key}_high"] = mean_ci95(energies[column].to_numpy() / bed_mass)
     return result
+
+
+def job_scene_metrics(job_dir: Path) -> dict:
+    """scene_metrics of a job folder's dumps, with its dt (run_info.txt)."""
+    frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
+    dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+    return dict(scene_metrics(frames, dt), dt=dt)
 
 
 CPU_SEGMENTS = "cpu_segments.txt"  # per job: CPU seconds of each earlier, interrupted invocation
@@ -151,10 +160,8 @@ class Analyser:
 
     def __call__(self, job: AblationJob, job_dir: Path, wall_time: float) -> dict:
         result = study.analyse(job, job_dir, wall_time)
-        frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
-        dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
         loops = loop_times(job_dir / "log.liggghts")
-        result.update(scene_metrics(frames, dt), family=job.study, what=job.what, dt=dt,
+        result.update(job_scene_metrics(job_dir), family=job.study, what=job.what,
                       cpu_time_s=self.cpu_before + children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
                       rotate_loop_s=loops[-1] if loops else float("nan"), load_average_1min=os.getloadavg()[0])
         return result
@@ -177,8 +184,8 @@ def run_one(item: AblationJob, np_ranks: int) -> None:
 
 METRICS = [("mixing_rate_per_s", "ci95_low", "ci95_high", "R_m"),
            ("repose_deg", "repose_deg_low", "repose_deg_high", "repose"),
-           ("ke_trans_J", "ke_trans_J_low", "ke_trans_J_high", "E_t"),
-           ("ke_rot_J", "ke_rot_J_low", "ke_rot_J_high", "E_r")]
+           ("ke_trans_J_per_kg", "ke_trans_J_per_kg_low", "ke_trans_J_per_kg_high", "E_t"),
+           ("ke_rot_J_per_kg", "ke_rot_J_per_kg_low", "ke_rot_J_per_kg_high", "E_r")]
 
 
 def compare(table, reference: dict):
@@ -248,8 +255,8 @@ def plot(table, path: Path) -> None:
 
 COLUMNS = ["family", "name", "what", "model", "E", "dt", "L", "N", "r_eq", "sigma", "n", "drum_wall",
            "mixing_rate_per_s", "ci95_low", "ci95_high", "final_lacey", "rate_if1_per_s", "rate_if1_low", "rate_if1_high",
-           "repose_deg", "repose_deg_low", "repose_deg_high", "ke_trans_J", "ke_trans_J_low", "ke_trans_J_high",
-           "ke_rot_J", "ke_rot_J_low", "ke_rot_J_high", "cpu_time_s", "wall_time_s", "rotate_loop_s",
+           "repose_deg", "repose_deg_low", "repose_deg_high", "ke_trans_J_per_kg", "ke_trans_J_per_kg_low",
+           "ke_trans_J_per_kg_high", "ke_rot_J_per_kg", "ke_rot_J_per_kg_low", "ke_rot_J_per_kg_high", "cpu_time_s", "wall_time_s", "rotate_loop_s",
            "load_average_1min", "resumed_at_rotate"]
 
 
@@ -270,9 +277,12 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
         print(f"ablation: no finished jobs in {results}")
         return
     order = {item.name: k for k, item in enumerate(jobs())}
-    for row in rows:  # second fit with If = 1 (fully mixed): less sensitive to a plateau not yet reached
-        lacey_csv = results / row["name"] / "lacey.csv"
-        if lacey_csv.exists():
+    for row in rows:
+        job_dir = results / row["name"]
+        if (job_dir / "run_info.txt").exists():  # the scene metrics as defined now, from the job's frames
+            row.update(job_scene_metrics(job_dir))
+        lacey_csv = job_dir / "lacey.csv"
+        if lacey_csv.exists():  # second fit with If = 1 (fully mixed): less sensitive to a plateau not yet reached
             row.update(fit_fixed_if(pd.read_csv(lacey_csv)))
     table = pd.DataFrame(rows)
     table["drum_wall"] = table.get("drum_wall", pd.Series(index=table.index, dtype=object)).fillna("mesh")

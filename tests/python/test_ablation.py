@@ -88,15 +88,15 @@ def test_scene_metrics_skip_the_start_and_give_intervals():
     assert metrics["steady_frames"] == 9
     assert metrics["repose_deg"] == pytest.approx(25.0, abs=2.0)
     assert metrics["repose_deg_low"] <= metrics["repose_deg"] <= metrics["repose_deg_high"]
-    count = len(frames[-1])
-    assert metrics["ke_trans_J"] == pytest.approx(0.5 * 1e-4 * 0.01 * count, rel=0.2)
+    assert metrics["ke_trans_J_per_kg"] == pytest.approx(0.5 * 0.01, rel=0.2)  # per kg of bed: 1/2 v^2
 
 
 def fake_result(name, family, rate, cpu, repose=30.0):
     return dict(ablation.BASE, name=name, family=family, what=name, study=family, mixing_rate_per_s=rate,
                 ci95_low=rate - 0.05, ci95_high=rate + 0.05, final_lacey=0.95, repose_deg=repose,
-                repose_deg_low=repose - 1, repose_deg_high=repose + 1, ke_trans_J=1e-3, ke_trans_J_low=0.9e-3,
-                ke_trans_J_high=1.1e-3, ke_rot_J=1e-5, ke_rot_J_low=0.8e-5, ke_rot_J_high=1.2e-5,
+                repose_deg_low=repose - 1, repose_deg_high=repose + 1, ke_trans_J_per_kg=1e-3,
+                ke_trans_J_per_kg_low=0.9e-3, ke_trans_J_per_kg_high=1.1e-3, ke_rot_J_per_kg=1e-5,
+                ke_rot_J_per_kg_low=0.8e-5, ke_rot_J_per_kg_high=1.2e-5,
                 cpu_time_s=cpu, wall_time_s=cpu, rotate_loop_s=cpu * 0.8, load_average_1min=1.0,
                 resumed_at_rotate=False, dt=1e-5)
 
