@@ -88,22 +88,17 @@ def largest_relative_difference(a, b):
     return max(float((a[c] - b[c]).abs().max() / a[c].abs().max()) for c in columns)
 
 
-@pytest.mark.parametrize("drum_wall", [
-    "mesh",
-    pytest.param("primitive", marks=pytest.mark.xfail(strict=True, reason=(
-        "known: on the analytic drum a contact's tangential force differs after the continue (6.9e-3 relative "
-        "after 4 steps here, with both sliding frictions on; each friction alone continues exactly); the cause "
-        "is not found"))),
-])
-def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts, tmp_path, drum_wall):
+@pytest.mark.parametrize("model, drum_wall", [("addon", "mesh"), ("addon", "primitive"), ("stock", "mesh")])
+def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts, tmp_path, model, drum_wall):
     """A rotation stopped after its first checkpoint and continued with `-var start continue` goes on as the
-    uninterrupted one: the drum's angle, the contact histories, the midway warm starts and the forces of the
-    checkpoint step come back from rotating.<step>.restart. Landed particles (fill 0.12 s), two checkpoints,
-    continued from the first."""
+    uninterrupted one: the drum's angle, the contact histories (as of the checkpoint step, which a restart
+    file written inside a run does not hold: it has those of the last neighbour-list build), the midway
+    warm starts and the forces of the checkpoint step come back from rotating.<step>.restart. Landed
+    particles (fill 0.12 s), two checkpoints, continued from the first."""
     deck = dict(TINY_DRUM, fill_time=0.12, revolutions=0.02, checkpoint_every_s=0.01, drum_wall=drum_wall,
-                **sigma_for("addon"))
+                **sigma_for(model))
     whole, stopped = tmp_path / "whole", tmp_path / "stopped"
-    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=whole, model="addon", **deck)
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=whole, model=model, **deck)
     checkpoints = sorted(whole.glob("rotating.*.restart"), key=checkpoint_step)
     assert len(checkpoints) == 2
     shutil.copytree(whole, stopped)
@@ -111,18 +106,15 @@ def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts,
     for later in [p for p in stopped.glob("rotating.*.restart") if checkpoint_step(p) > first] + \
                  [p for p in stopped.glob("dump.*.txt") if checkpoint_step(p) > first]:
         later.unlink()  # what a run killed between the two checkpoints leaves behind
-    continued = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=stopped, model="addon", start="continue", **deck)
+    continued = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=stopped, model=model, start="continue", **deck)
     assert f"rotate: from step {first}" in continued.stdout and "fill:" not in continued.stdout
     frames = sorted(p for p in whole.glob("dump.*.txt") if checkpoint_step(p) > first)
     assert len(frames) >= 10
-    # the first frame after the checkpoint (4 steps on) to the dump's rounding; the last (about 1900 steps
-    # on) within 2e-5: the round-off of re-solved wall contacts grows in the collisions (mesh: measured
-    # 2.4e-7 and 2.2e-6; primitive: 6.9e-3 and 7.3e-2)
-    near, far = (largest_relative_difference(sorted_frame(f), sorted_frame(stopped / f.name))
-                 for f in (frames[0], frames[-1]))
-    print(f"\ncontinued vs uninterrupted, {drum_wall}: {near:.2e} after 4 steps, {far:.2e} at the end")
-    assert near <= 2e-6
-    assert far <= 2e-5
+    # the first frame after the checkpoint (4 steps on) and the last (about 1900 steps on), to the dump's
+    # rounding (6 significant digits). Measured: identical. With the `restart` command inside the run
+    # instead, the add-on on the analytic drum was 6.9e-3 off 4 steps on.
+    for frame in (frames[0], frames[-1]):
+        assert largest_relative_difference(sorted_frame(frame), sorted_frame(stopped / frame.name)) <= 2e-6, frame.name
 
 
 def test_drum_rejects_a_non_positive_checkpoint_interval(liggghts, tmp_path):
