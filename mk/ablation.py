@@ -110,11 +110,16 @@ def children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def loop_times(log: Path) -> list[float]:
-    """Wall seconds of every `run` in a LIGGGHTS log (the last one is the rotate stage)."""
+def rotate_loop_time(log: Path) -> float:
+    """Wall seconds of the rotate stage in a LIGGGHTS log: the sum of the `run`s (checkpoint chunks) after
+    the deck's last "rotate: from step" line; NaN without a log or a rotate stage."""
     if not log.exists():
-        return []
-    return [float(x) for x in re.findall(r"^Loop time of ([0-9.eE+-]+) on", log.read_text(), re.M)]
+        return float("nan")
+    text = log.read_text()
+    start = text.rfind("\nrotate: from step")
+    if start < 0:
+        return float("nan")
+    return sum(float(x) for x in re.findall(r"^Loop time of ([0-9.eE+-]+) on", text[start:], re.M))
 
 
 def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
@@ -160,10 +165,9 @@ class Analyser:
 
     def __call__(self, job: AblationJob, job_dir: Path, wall_time: float) -> dict:
         result = study.analyse(job, job_dir, wall_time)
-        loops = loop_times(job_dir / "log.liggghts")
         result.update(job_scene_metrics(job_dir), family=job.study, what=job.what,
                       cpu_time_s=self.cpu_before + children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
-                      rotate_loop_s=loops[-1] if loops else float("nan"), load_average_1min=os.getloadavg()[0])
+                      rotate_loop_s=rotate_loop_time(job_dir / "log.liggghts"), load_average_1min=os.getloadavg()[0])
         return result
 
 

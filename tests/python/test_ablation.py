@@ -60,12 +60,16 @@ def test_ablation_variants_swap_exactly_one_sub_model():
         assert {key for key in addon if words(model)[key] != addon[key]} == swapped
 
 
-def test_loop_times(tmp_path):
+def test_rotate_loop_time_sums_the_checkpoint_chunks_after_the_rotate_line(tmp_path):
     log = tmp_path / "log.liggghts"
     log.write_text("Loop time of 12.5 on 1 procs for 100 steps with 300 atoms\nx\n"
-                   "Loop time of 3.25e+02 on 1 procs for 200 steps with 300 atoms\n")
-    assert ablation.loop_times(log) == [12.5, 325.0]
-    assert ablation.loop_times(tmp_path / "missing") == []
+                   "rotate: from step 0\n"
+                   "Loop time of 3.25e+02 on 1 procs for 200 steps with 300 atoms\n"
+                   "Loop time of 20 on 1 procs for 200 steps with 300 atoms\n")
+    assert ablation.rotate_loop_time(log) == 345.0  # the fill run before it is not counted
+    log.write_text("Loop time of 12.5 on 1 procs for 100 steps with 300 atoms\n")
+    assert np.isnan(ablation.rotate_loop_time(log))
+    assert np.isnan(ablation.rotate_loop_time(tmp_path / "missing"))
 
 
 def bed_frame(step, angle, seed):
@@ -135,6 +139,7 @@ def test_analyser_adds_scene_metrics_and_cost_to_the_study_result(tmp_path):
         write_text_dump(tmp_path / f"dump.{frame.step:010d}.txt", [frame])
     (tmp_path / "run_info.txt").write_text(f"dt {DT}\nrpm 30\n")
     (tmp_path / "log.liggghts").write_text("Loop time of 5 on 1 procs for 1 steps with 800 atoms\n"
+                                           "rotate: from step 0\n"
                                            "Loop time of 7.5 on 1 procs for 1 steps with 800 atoms\n")
     job = ablation.jobs()[0]
     result = ablation.Analyser(cpu_before=300.0)(job, tmp_path, 10.0)  # 300 s from an interrupted invocation
