@@ -15,7 +15,9 @@ plateau). Three families:
   rollingEffectiveRadius on, which cdt/curvature needs with the stock surface).
 * ``noise``: the all add-on run with another insertion seed. Its change against the reference is the
   run-to-run scatter that the per-run intervals (fit and frame scatter) leave out: the noise floor
-  against which every swap and reduction is read.
+  against which every swap and reduction is read. And the reference run again, alone on its core: the
+  jobs of sessions 2-3 ran two to a core (Open MPI bound both to core 0), so their CPU times carry that
+  load, and the repeat measures how much.
 * ``reduction``: the all add-on run (the reference) with one reduction each: E 10 MPa / 100 MPa / 1 GPa
   at their own Rayleigh dt, slice length (L = 10 mm with 150 particles, and L = 40 mm with 600), particle
   count (150 particles of 2^(1/3) x the size: same fill), the analytic drum (primitive zcylinder)
@@ -90,6 +92,7 @@ def jobs() -> list[AblationJob]:
         job("ablation", "stock_rolling", "rolling stock (cdt)", model="abl_rolling"),
         job("ablation", "stock", "all stock", model="stock"),
         job("noise", "addon_seed2", "all add-on, another insertion seed", seed=15485863),
+        job("noise", "addon_repeat", "all add-on again, own core (cost of the reference)"),
         job("reduction", "E1e7", "E = 10 MPa", E=1e7),
         job("reduction", "L0.01", "slice L = 10 mm (150 particles)", L=0.01, N=150),
         job("reduction", "N150", "150 particles of 1.26 x size", N=150, r_eq=coarse),

@@ -33,7 +33,8 @@ def test_job_names_are_unique_and_the_ablation_set_comes_first():
     assert len(set(names)) == len(names)
     assert names[:6] == ["addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock"]
     assert {job.study for job in jobs} == {"ablation", "noise", "reduction"}
-    assert [job.name for job in jobs if job.study == "noise"] == ["addon_seed2"]  # the run-to-run scatter
+    # the run-to-run scatter, and the reference again alone on its core (its cost)
+    assert [job.name for job in jobs if job.study == "noise"] == ["addon_seed2", "addon_repeat"]
     for job in jobs:  # every job differs from the reference in the stated way only
         changed = {key for key, value in job.variables.items() if ablation.BASE.get(key) != value}
         assert len(changed) <= 2, (job.name, changed)
