@@ -65,6 +65,13 @@ T_STEADY = 0.75  # s after the start of rotation (half a revolution at 40 rpm) b
 BASE = dict(model="addon", N=300, r_eq=0.002, sigma=1.5, n=2, D=0.1, L=0.02, E=5e6, rpm=40, revolutions=2,
             fill_time=0.4, settle_time=0.2, dump_every_s=0.05, thermo_every=20000, checkpoint_every_s=0.1)
 REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction's reference
+COST_REFERENCE = "addon_repeat"  # the reference run again, alone on its core: the base of the speed-ups
+# The jobs of sessions 2 and 3 ran two at a time with both LIGGGHTS processes bound to core 0 (Open MPI's
+# default for every mpirun), which raised their CPU time: the reference took 1031 s that way and 728 s
+# alone on a core (addon_repeat). Their speed-ups are therefore taken against the reference under the same
+# load; all others against COST_REFERENCE. Re-running these jobs alone empties the set.
+SHARED_CORE_RUNS = {"addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock",
+                    "addon_seed2", "E1e7", "plain_force"}
 
 
 @dataclass(frozen=True)
@@ -216,8 +223,17 @@ def compare(table, reference: dict):
     rms = table["scene_error"].where(table["scene_error"] > 0, np.nan)
     table["scene_error_ci95"] = (np.sqrt(variances) / (count * rms)).fillna(
         np.sqrt(sum((table[f"d_{s}_ci95"] / abs(reference[v])) ** 2 for v, _, _, s in METRICS) / count))
-    table["speedup"] = reference["cpu_time_s"] / table["cpu_time_s"]
     return table
+
+
+def speedups(table):
+    """CPU time of the reference run under the same load (SHARED_CORE_RUNS: the reference; else
+    COST_REFERENCE) over the job's; NaN where that reference has not run."""
+    cpu = table.set_index("name")["cpu_time_s"]
+    shared = table["name"].isin(SHARED_CORE_RUNS)
+    table = table.assign(core=np.where(shared, "shared", "own"))
+    base = np.where(shared, cpu.get(REFERENCE, np.nan), cpu.get(COST_REFERENCE, np.nan))
+    return table.assign(speedup=base / table["cpu_time_s"])
 
 
 def plot(table, path: Path) -> None:
@@ -226,20 +242,25 @@ def plot(table, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5.2))
+    noise = table.loc[table["family"] == "noise", "scene_error"]
+    if len(noise):
+        left.axhspan(0, 100 * noise.max(), color="0.9", zorder=0, label="scatter of the replicates (grey)")
     for _, row in table.iterrows():
         colour = {"reduction": "C0", "ablation": "C1", "noise": "0.5"}[row["family"]] if row["name"] != REFERENCE else "k"
         error, half = 100 * row["scene_error"], 100 * row["scene_error_ci95"]
-        left.errorbar(row["cpu_time_s"], error, yerr=[[min(half, error)], [half]], fmt="o", color=colour,
-                      capsize=3)
-        label = row["name"] + (" (bar: noise floor)" if row["name"] == REFERENCE else "")
-        left.annotate(label, (row["cpu_time_s"], 100 * row["scene_error"]), textcoords="offset points",
-                      xytext=(4, 4), fontsize=8)
+        cost = 1.0 / row["speedup"]
+        left.errorbar(cost, error, yerr=[[min(half, error)], [half]], fmt="o", color=colour, capsize=3,
+                      markerfacecolor="white" if row.get("core") == "shared" else colour)
+        label = row["name"] + (" (bar: its own interval)" if row["name"] == REFERENCE else "")
+        left.annotate(label, (cost, error), textcoords="offset points", xytext=(4, 4), fontsize=8)
     left.set_xscale("log")
-    left.set_xlabel("CPU time of the job, np 1 (s)")
+    left.set_xlabel("CPU time of the job / CPU time of the reference under the same load, np 1\n"
+                    "(hollow: sessions 2-3, two jobs to a core; filled: alone on a core)")
     left.set_ylabel("whole-scene error against the all add-on run (%)\nRMS of the relative changes of "
                     "R_m, repose angle, E_t, E_r")
-    left.set_title("blue: reductions, orange: ablation, grey: another seed", fontsize=10)
+    left.set_title("blue: reductions, orange: ablation, grey: replicates", fontsize=10)
     left.grid(True, which="both", alpha=0.3)
+    left.legend(fontsize=8, loc="upper right")
     markers = dict(R_m="o", repose="s", E_t="^", E_r="v")
     order = list(table["name"])
     for k, (_, _, _, short) in enumerate(METRICS):
@@ -253,8 +274,9 @@ def plot(table, path: Path) -> None:
     right.set_ylabel("change against the all add-on run (%), 95 % interval")
     right.legend(fontsize=8)
     right.grid(True, axis="y", alpha=0.3)
-    fig.suptitle(f"Demo drum (300 spheroids sigma 1.5, D 100 mm, L 20 mm, 40 rpm, {BASE['revolutions']} rev.): "
-                 "one seed per job and one seed replicate; intervals are fit / frame-scatter intervals")
+    fig.suptitle(f"Demo drum (300 spheroids sigma 1.5, D 100 mm, L 20 mm, 40 rpm, {BASE['revolutions']} rev.)\n"
+                 "one realisation per job and two replicates of the reference; intervals are fit / frame-scatter intervals",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -298,6 +320,7 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
     docs.mkdir(parents=True, exist_ok=True)
     if REFERENCE in set(table["name"]):
         table = compare(table, table[table["name"] == REFERENCE].iloc[0].to_dict())
+    table = speedups(table)
     for family, filename in (("ablation", "ablation_results.csv"), ("reduction", "model_reduction_results.csv")):
         part = table[(table["family"] == family) | (table["name"] == REFERENCE) | (table["family"] == "noise")]
         part.to_csv(docs / filename, index=False, float_format="%.6g")

@@ -109,7 +109,8 @@ def fake_result(name, family, rate, cpu, repose=30.0):
 def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
     results, docs = tmp_path / "results", tmp_path / "docs"
     for row in (fake_result("addon", "ablation", 0.6, 600.0), fake_result("stock", "ablation", 0.5, 700.0),
-                fake_result("E1e7", "reduction", 0.6, 900.0, repose=33.0)):
+                fake_result("E1e7", "reduction", 0.6, 900.0, repose=33.0),
+                fake_result("addon_repeat", "noise", 0.6, 400.0), fake_result("L0.01", "reduction", 0.6, 200.0)):
         (results / row["name"]).mkdir(parents=True)
         (results / row["name"] / "result.json").write_text(json.dumps(row))
     time = np.linspace(0, 3, 61)
@@ -119,8 +120,8 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
     assert abl.set_index("name").loc["addon", "rate_if1_per_s"] == pytest.approx(0.5, rel=1e-6)
     assert np.isnan(abl.set_index("name").loc["stock", "rate_if1_per_s"])  # no lacey.csv
     red = pd.read_csv(docs / "model_reduction_results.csv")
-    assert list(abl["name"]) == ["addon", "stock"]
-    assert list(red["name"]) == ["addon", "E1e7"]
+    assert list(abl["name"]) == ["addon", "stock", "addon_repeat"]  # the noise runs go into both tables
+    assert list(red["name"]) == ["addon", "addon_repeat", "E1e7", "L0.01"]
     stock = abl.set_index("name").loc["stock"]
     assert stock["d_R_m"] == pytest.approx(-0.1)
     assert stock["d_R_m_ci95"] == pytest.approx(0.05 * np.sqrt(2))
@@ -128,7 +129,9 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
     e7 = red.set_index("name").loc["E1e7"]
     assert e7["d_repose_rel"] == pytest.approx(0.1)
     assert e7["scene_error"] == pytest.approx(np.sqrt(0.1**2 / 4))
-    assert e7["speedup"] == pytest.approx(600 / 900)
+    assert e7["speedup"] == pytest.approx(600 / 900) and e7["core"] == "shared"  # against the reference's 600 s
+    own = red.set_index("name").loc["L0.01"]
+    assert own["speedup"] == pytest.approx(400 / 200) and own["core"] == "own"  # against addon_repeat's 400 s
     assert (docs / "model_reduction_accuracy_vs_time.png").stat().st_size > 10000
 
 
