@@ -100,6 +100,8 @@ def jobs() -> list[AblationJob]:
         job("ablation", "stock", "all stock", model="stock"),
         job("noise", "addon_seed2", "all add-on, another insertion seed", seed=15485863),
         job("noise", "addon_repeat", "all add-on again, own core (cost of the reference)"),
+        *(job("noise", f"addon_seed{k}", f"all add-on, insertion seed {k}", seed=seed)
+          for k, seed in ((3, 67867967), (4, 86028121), (5, 104395301))),
         job("reduction", "E1e7", "E = 10 MPa", E=1e7),
         job("reduction", "L0.01", "slice L = 10 mm (150 particles)", L=0.01, N=150),
         job("reduction", "N150", "150 particles of 1.26 x size", N=150, r_eq=coarse),
@@ -226,6 +228,25 @@ def compare(table, reference: dict):
     return table
 
 
+def replicate_scatter(table):
+    """Per metric, the 95 % prediction interval of one more run of the reference, from the reference and
+    its replicates (family noise): mean +- t(n-1) s sqrt(1 + 1/n). Adds {short}_pi95_low/high and
+    d_{short}_beyond_replicates (the value lies outside it); unchanged with fewer than 3 such runs."""
+    from scipy import stats
+
+    runs = table[(table["name"] == REFERENCE) | (table["family"] == "noise")]
+    if len(runs) < 3:
+        return table
+    table = table.copy()
+    n = len(runs)
+    for value, _, _, short in METRICS:
+        mean, spread = runs[value].mean(), runs[value].std(ddof=1)
+        half = stats.t.ppf(0.975, n - 1) * spread * np.sqrt(1 + 1 / n)
+        table[f"{short}_pi95_low"], table[f"{short}_pi95_high"] = mean - half, mean + half
+        table[f"d_{short}_beyond_replicates"] = (table[value] - mean).abs() > half
+    return table
+
+
 def speedups(table):
     """CPU time of the reference run under the same load (SHARED_CORE_RUNS: the reference; else
     COST_REFERENCE) over the job's; NaN where that reference has not run."""
@@ -320,7 +341,7 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
     docs.mkdir(parents=True, exist_ok=True)
     if REFERENCE in set(table["name"]):
         table = compare(table, table[table["name"] == REFERENCE].iloc[0].to_dict())
-    table = speedups(table)
+    table = replicate_scatter(speedups(table))
     for family, filename in (("ablation", "ablation_results.csv"), ("reduction", "model_reduction_results.csv")):
         part = table[(table["family"] == family) | (table["name"] == REFERENCE) | (table["family"] == "noise")]
         part.to_csv(docs / filename, index=False, float_format="%.6g")

@@ -34,7 +34,10 @@ def test_job_names_are_unique_and_the_ablation_set_comes_first():
     assert names[:6] == ["addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock"]
     assert {job.study for job in jobs} == {"ablation", "noise", "reduction"}
     # the run-to-run scatter, and the reference again alone on its core (its cost)
-    assert [job.name for job in jobs if job.study == "noise"] == ["addon_seed2", "addon_repeat"]
+    assert [job.name for job in jobs if job.study == "noise"] == ["addon_seed2", "addon_repeat", "addon_seed3",
+                                                                  "addon_seed4", "addon_seed5"]
+    seeds = [job.variables.get("seed") for job in jobs if job.study == "noise" or job.name == "addon"]
+    assert len(set(seeds)) == len(seeds) - 1, "one seed per replicate (the repeat reuses the reference's)"
     for job in jobs:  # every job differs from the reference in the stated way only
         changed = {key for key, value in job.variables.items() if ablation.BASE.get(key) != value}
         assert len(changed) <= 2, (job.name, changed)
@@ -192,6 +195,23 @@ def test_a_continued_job_counts_the_cpu_time_of_its_interrupted_invocations(tmp_
     segments = (job_dir / ablation.CPU_SEGMENTS).read_text().split()
     assert len(segments) == 2 and float(segments[0]) == 1200.5 and float(segments[1]) >= 0
     assert ablation.earlier_cpu(job_dir) == pytest.approx(1200.5 + float(segments[1]))
+
+
+def test_replicate_scatter_gives_a_prediction_interval_for_one_more_reference_run():
+    rows = [dict(name="addon", family="ablation", mixing_rate_per_s=0.8, repose_deg=30.0, ke_trans_J_per_kg=6.0,
+                 ke_rot_J_per_kg=1.7),
+            dict(name="addon_seed2", family="noise", mixing_rate_per_s=0.9, repose_deg=31.0, ke_trans_J_per_kg=7.0,
+                 ke_rot_J_per_kg=1.7),
+            dict(name="addon_repeat", family="noise", mixing_rate_per_s=0.7, repose_deg=32.0, ke_trans_J_per_kg=6.5,
+                 ke_rot_J_per_kg=1.8),
+            dict(name="spheres", family="reduction", mixing_rate_per_s=0.8, repose_deg=21.0, ke_trans_J_per_kg=6.5,
+                 ke_rot_J_per_kg=1.75)]
+    table = ablation.replicate_scatter(pd.DataFrame(rows)).set_index("name")
+    # repose: mean 31, s = 1, t(2) = 4.303, sqrt(1 + 1/3): 31 +- 4.969
+    assert table.loc["spheres", "repose_pi95_low"] == pytest.approx(31 - 4.303 * np.sqrt(4 / 3), rel=1e-3)
+    assert table.loc["spheres", "d_repose_beyond_replicates"]
+    assert not table.loc["spheres", "d_R_m_beyond_replicates"] and not table.loc["spheres", "d_E_r_beyond_replicates"]
+    assert "repose_pi95_low" not in ablation.replicate_scatter(pd.DataFrame(rows[::3]))  # 2 runs: no interval
 
 
 @pytest.mark.parametrize("argv, message", [(["run", "--only", "addon", "no_such_job"], "unknown job.*no_such_job"),
