@@ -154,7 +154,7 @@ def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
 def job_scene_metrics(job_dir: Path) -> dict:
     """scene_metrics of a job folder's dumps, with its dt (run_info.txt)."""
     frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
-    dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+    dt = study.run_dt(job_dir)
     return dict(scene_metrics(frames, dt), dt=dt)
 
 

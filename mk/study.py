@@ -130,6 +130,11 @@ def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
     return time.monotonic() - start
 
 
+def run_dt(job_dir: Path) -> float:
+    """The time step a drum job ran with (the deck writes it to run_info.txt)."""
+    return float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+
+
 def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
     result = dict(job.variables, study=job.study, name=job.name, wall_time_s=wall_time)
     if job.deck == "in.packing":
@@ -141,7 +146,7 @@ def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
         packing = PackingFraction([frame], (0, v["W"], 0, v["W"], margin, top - margin)).run().results
         return dict(result, packing=float(packing["packing"].iloc[0]))
     frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
-    dt = float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+    dt = run_dt(job_dir)
     lacey = LaceyIndex(frames, default_cell_size(frames[0])).run().results
     lacey["time"] = lacey["step"] * dt
     lacey.to_csv(job_dir / "lacey.csv", index=False)
