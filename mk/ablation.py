@@ -187,12 +187,15 @@ def run_one(item: AblationJob, np_ranks: int) -> None:
     job_dir = RESULTS / item.name
     analyser = Analyser(cpu_before=earlier_cpu(job_dir))
     analyser.resumed = (job_dir / "settled.restart").exists()
+    meter = study.TreeCpuMeter()
     try:
-        study.run_job(item, "demo", np_ranks, folder=RESULTS, analyse_job=analyser)
+        study.run_job(item, "demo", np_ranks, folder=RESULTS, analyse_job=analyser, cpu_meter=meter)
     except BaseException:  # stopped or failed: keep its CPU time for the continued run
         if job_dir.exists():
+            # getrusage misses the ranks of an mpirun stopped by a signal; the meter saw them run
+            spent = max(children_cpu() - analyser.cpu_start, meter.seconds)
             with open(job_dir / CPU_SEGMENTS, "a") as segments:
-                segments.write(f"{children_cpu() - analyser.cpu_start:.3f}\n")
+                segments.write(f"{spent:.3f}\n")
         raise
 
 

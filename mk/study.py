@@ -115,7 +115,7 @@ def resume_point(job_dir: Path) -> str:
     return "fill"
 
 
-def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
+def run_deck(job: Job, job_dir: Path, np_ranks: int, cpu_meter: TreeCpuMeter | None = None) -> float:
     variables = dict(job.variables, root=REPO, out=job_dir)
     if job.deck == "in.drum_periodic":
         variables["mesh"] = mesh_for(job, job_dir)
@@ -125,9 +125,64 @@ def run_deck(job: Job, job_dir: Path, np_ranks: int) -> float:
     for key, value in variables.items():
         command += ["-var", key, str(value)]
     start = time.monotonic()
-    with open(job_dir / "screen.txt", "w") as screen:
-        subprocess.run(command, check=True, stdout=screen, stderr=subprocess.STDOUT, env=mpi_env())
+    run_sampled(command, job_dir / "screen.txt", cpu_meter)
     return time.monotonic() - start
+
+
+def process_tree_cpu(pid: int) -> float:
+    """CPU seconds (user + system) of a live process and its live descendants, each with those of the
+    children it has reaped (Linux /proc); 0 once the process is gone."""
+    stats = {}  # pid -> (parent pid, CPU clock ticks)
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:  # exited while scanned
+                continue
+            # after the command name: state, ppid, ..., utime stime cutime cstime (stat fields 14-17)
+            stats[int(entry.name)] = (int(fields[1]), sum(int(x) for x in fields[11:15]))
+    children = {}
+    for child, (parent, _) in stats.items():
+        children.setdefault(parent, []).append(child)
+    ticks, todo = 0, [pid] if pid in stats else []
+    while todo:
+        current = todo.pop()
+        ticks += stats[current][1]
+        todo += children.get(current, [])
+    return ticks / os.sysconf("SC_CLK_TCK")
+
+
+class TreeCpuMeter:
+    """The largest CPU time seen in a running process tree. When mpirun dies of a signal before it reaps its
+    ranks, getrusage(RUSAGE_CHILDREN) never sees their CPU time (measured: 0.4 s recorded for 1.8 h)."""
+
+    SAMPLE_S = 1.0  # a stopped job's CPU time is low by at most this much
+
+    def __init__(self):
+        self.seconds = 0.0
+
+    def sample(self, pid: int) -> None:
+        self.seconds = max(self.seconds, process_tree_cpu(pid))
+
+
+def run_sampled(command: list, screen_path: Path, cpu_meter: TreeCpuMeter | None = None) -> None:
+    """subprocess.run(command, check=True) with the output in screen_path, sampling the process tree's CPU
+    time into cpu_meter while it runs."""
+    with open(screen_path, "w") as screen, \
+            subprocess.Popen(command, stdout=screen, stderr=subprocess.STDOUT, env=mpi_env()) as process:
+        try:
+            while True:
+                try:
+                    process.wait(timeout=TreeCpuMeter.SAMPLE_S)
+                    break
+                except subprocess.TimeoutExpired:
+                    if cpu_meter is not None:
+                        cpu_meter.sample(process.pid)
+        except BaseException:  # e.g. Ctrl-C: stop the job as subprocess.run would
+            process.kill()
+            raise
+    if process.returncode:
+        raise subprocess.CalledProcessError(process.returncode, command)
 
 
 def run_dt(job_dir: Path) -> float:
@@ -155,7 +210,8 @@ def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
                 final_lacey=float(lacey["lacey"].iloc[-1]))
 
 
-def run_job(job: Job, scale: str, np_ranks: int, folder: Path | None = None, analyse_job=None) -> None:
+def run_job(job: Job, scale: str, np_ranks: int, folder: Path | None = None, analyse_job=None,
+            cpu_meter: TreeCpuMeter | None = None) -> None:
     """Run one job unless its result.json exists. ``folder`` (default results/study/<scale>) holds the
     job directories; ``analyse_job(job, job_dir, wall_time) -> dict`` (default :func:`analyse`) makes
     the result (mk/ablation.py passes its own)."""
@@ -166,7 +222,7 @@ def run_job(job: Job, scale: str, np_ranks: int, folder: Path | None = None, ana
         return
     job_dir.mkdir(parents=True, exist_ok=True)
     print(f"study: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
-    wall_time = run_deck(job, job_dir, np_ranks)
+    wall_time = run_deck(job, job_dir, np_ranks, cpu_meter)
     done.write_text(json.dumps((analyse_job or analyse)(job, job_dir, wall_time), indent=2))
     print(f"study: {job.name}: finished in {wall_time:.0f} s", flush=True)
 

@@ -2,7 +2,12 @@
 
 import json
 import re
+import shutil
+import subprocess
 import sys
+import threading
+import time
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -195,6 +200,22 @@ def test_a_continued_job_counts_the_cpu_time_of_its_interrupted_invocations(tmp_
     segments = (job_dir / ablation.CPU_SEGMENTS).read_text().split()
     assert len(segments) == 2 and float(segments[0]) == 1200.5 and float(segments[1]) >= 0
     assert ablation.earlier_cpu(job_dir) == pytest.approx(1200.5 + float(segments[1]))
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None, reason="needs Open MPI's mpirun")
+def test_a_job_stopped_by_a_signal_keeps_the_cpu_time_of_its_ranks(tmp_path):
+    """mpirun killed by SIGTERM does not reap its rank, so getrusage never sees the rank's CPU time; the
+    process-tree meter sampled while the job runs does (within one sample interval)."""
+    marker = uuid.uuid4().hex
+    busy_rank = ["mpirun", "-np", "1", sys.executable, "-c", f"while True: pass  # {marker}"]
+    stop = threading.Timer(4.0, subprocess.run, args=(["pkill", "-TERM", "-f", f"mpirun.*{marker}"],))
+    meter = ablation.study.TreeCpuMeter()
+    start = time.monotonic()
+    stop.start()
+    with pytest.raises(subprocess.CalledProcessError):
+        ablation.study.run_sampled(busy_rank, tmp_path / "screen.txt", meter)
+    elapsed = time.monotonic() - start
+    assert 4.0 - 2.5 * meter.SAMPLE_S <= meter.seconds <= elapsed + 0.5, (meter.seconds, elapsed)
 
 
 def test_replicate_scatter_gives_a_prediction_interval_for_one_more_reference_run():
