@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study ablation test test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts demo study ablation ablation-cost test test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -63,6 +63,12 @@ study: liggghts
 # docs/model_reduction_accuracy_vs_time.png.
 ablation: liggghts
 	nice -n 10 $(PYTHON) mk/ablation.py run --np 1
+
+# The ablation's speed-ups measured side by side (about 12 min): each finished job and the reference,
+# timed back to back from their mid-rotation checkpoints -> docs/ablation_paired_cost.csv, re-aggregated.
+# Run it with nothing else on the machine.
+ablation-cost: liggghts
+	$(PYTHON) mk/ablation.py cost
 
 # Contact-level benchmarks of the add-on kernels against stock's calc_contact_point (docs/bench/README.md).
 # build/bench/contact_bench compiles stock's solver from the unpacked LIGGGHTS tree, never from git.

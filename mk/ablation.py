@@ -3,6 +3,7 @@
     python mk/ablation.py list
     python mk/ablation.py run       [--np 1] [--only NAME ...]     (runs what is not finished, then aggregates)
     python mk/ablation.py run-one   --index K [--np 1]
+    python mk/ablation.py cost      [--steps 3000] [--repeats 3] [--only NAME ...]   (paired cost probes)
     python mk/ablation.py aggregate
 
 The demo drum (mk/demo.sh: 300 spheroids sigma = 1.5, D = 100 mm periodic slice L = 20 mm, E = 5 MPa,
@@ -32,8 +33,11 @@ results/ablation/<job>/; ``aggregate`` writes docs/ablation_results.csv,
 docs/model_reduction_results.csv and docs/model_reduction_accuracy_vs_time.png.
 Metrics per job: R_m with its 95 % interval (erf fit, I0 and If free), the dynamic angle of repose
 (postprocess.repose) and the translational / rotational kinetic-energy means over t >= T_STEADY
-(Student-t 95 % intervals over the frames), the job's CPU time (LIGGGHTS and mpirun, user + sys:
-robust against the other load of a shared machine) and wall times.
+(Student-t 95 % intervals over the frames), the job's CPU time (LIGGGHTS and mpirun, user + sys) and
+wall times. Whole-job CPU times taken hours apart on this shared machine differ by up to 1.5x for the
+same work, so ``cost`` measures the speed-ups side by side: from a checkpoint in the middle of each
+job's rotation it times PROBE_STEPS steps of the job and of COST_REFERENCE back to back, alternating
+which goes first, and writes docs/ablation_paired_cost.csv, which ``aggregate`` then uses.
 """
 from __future__ import annotations
 
@@ -41,8 +45,10 @@ import json
 import os
 import re
 import resource
+import shutil
 import sys
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -65,11 +71,14 @@ T_STEADY = 0.75  # s after the start of rotation (half a revolution at 40 rpm) b
 BASE = dict(model="addon", N=300, r_eq=0.002, sigma=1.5, n=2, D=0.1, L=0.02, E=5e6, rpm=40, revolutions=2,
             fill_time=0.4, settle_time=0.2, dump_every_s=0.05, thermo_every=20000, checkpoint_every_s=0.1)
 REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction's reference
-COST_REFERENCE = "addon_repeat"  # the reference run again, alone on its core: the base of the speed-ups
+# the reference run again (same deck and seed, with checkpoints), alone on its core: the base of the
+# speed-ups, whole-job and paired
+COST_REFERENCE = "addon_repeat"
+PROBE_STEPS = 3000  # rotation steps per cost probe: about 4 s of the reference
 # The jobs of sessions 2 and 3 ran two at a time with both LIGGGHTS processes bound to core 0 (Open MPI's
 # default for every mpirun), which raised their CPU time: the reference took 1031 s that way and 728 s
-# alone on a core (addon_repeat). Their speed-ups are therefore taken against the reference under the same
-# load; all others against COST_REFERENCE. Re-running these jobs alone empties the set.
+# alone on a core (addon_repeat). Their whole-job speed-ups are therefore taken against the reference
+# under the same load; all others against COST_REFERENCE. Re-running these jobs alone empties the set.
 SHARED_CORE_RUNS = {"addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock",
                     "addon_seed2", "E1e7", "plain_force"}
 
@@ -122,16 +131,21 @@ def children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def rotate_loop_time(log: Path) -> float:
-    """Wall seconds of the rotate stage in a LIGGGHTS log: the sum of the `run`s (checkpoint chunks) after
-    the deck's last "rotate: from step" line; NaN without a log or a rotate stage."""
-    if not log.exists():
-        return float("nan")
-    text = log.read_text()
+def rotate_runs(log: Path) -> list[tuple[float, int]]:
+    """(loop wall seconds, steps) of each `run` (checkpoint chunk) of the rotate stage in a LIGGGHTS log,
+    after the deck's last "rotate: from step" line; empty without a log or a rotate stage."""
+    text = log.read_text() if log.exists() else ""
     start = text.rfind("\nrotate: from step")
     if start < 0:
-        return float("nan")
-    return sum(float(x) for x in re.findall(r"^Loop time of ([0-9.eE+-]+) on", text[start:], re.M))
+        return []
+    return [(float(seconds), int(steps)) for seconds, steps in
+            re.findall(r"^Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", text[start:], re.M)]
+
+
+def rotate_loop_time(log: Path) -> float:
+    """Wall seconds of the rotate stage in a LIGGGHTS log (NaN without one)."""
+    runs = rotate_runs(log)
+    return sum(seconds for seconds, _ in runs) if runs else float("nan")
 
 
 def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
@@ -199,6 +213,71 @@ def run_one(item: AblationJob, np_ranks: int) -> None:
         raise
 
 
+# ---------------------------------------------------------------- paired cost
+
+PAIRED_COST = "ablation_paired_cost.csv"
+
+
+def probe_checkpoint(job: AblationJob, job_dir: Path) -> Path | None:
+    """The job's rotation checkpoint nearest the middle of its rotation (steady flow; the earlier one of
+    a tie), None without any."""
+    checkpoints = {int(path.name.split(".")[1]): path for path in job_dir.glob("rotating.*.restart")}
+    if not checkpoints:
+        return None
+    middle = 0.5 * job.variables["revolutions"] * 60.0 / job.variables["rpm"] / study.run_dt(job_dir)
+    return checkpoints[min(checkpoints, key=lambda step: (abs(step - middle), step))]
+
+
+def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROBE_STEPS) -> float:
+    """Loop wall seconds per simulated second of rotation (so that dt counts), timed over `steps` np-1
+    steps continued from the job's probe checkpoint in the empty folder `scratch`."""
+    checkpoint = probe_checkpoint(job, job_dir)
+    if checkpoint is None:
+        raise ValueError(f"{job.name}: no rotating.*.restart checkpoint in {job_dir} to probe")
+    scratch.mkdir(parents=True)
+    shutil.copy2(checkpoint, scratch)
+    dt = study.run_dt(job_dir)
+    end_s = (int(checkpoint.name.split(".")[1]) + steps - 0.5) * dt  # the deck rounds the rotation's steps up
+    variables = dict(job.variables, revolutions=end_s * job.variables["rpm"] / 60.0, checkpoint_every_s=2 * end_s)
+    study.run_deck(replace(job, variables=variables), scratch, 1)
+    runs = rotate_runs(scratch / "log.liggghts")
+    if not runs:
+        raise RuntimeError(f"{job.name}: the cost probe ran no rotation; see {scratch}/screen.txt")
+    return sum(seconds for seconds, _ in runs) / (sum(count for _, count in runs) * dt)
+
+
+def paired_costs(names: list[str], steps: int = PROBE_STEPS, repeats: int = 3, results: Path = RESULTS):
+    """Per job and repeat, the probe costs of COST_REFERENCE and of the job, timed back to back (the
+    reference first in even repeats), and speedup = reference cost / job cost. The reference against
+    itself measures the method's scatter."""
+    import pandas as pd
+
+    by_name = {item.name: item for item in jobs()}
+    reference = by_name[COST_REFERENCE]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="ablation_cost_") as tmp:
+        for name in names:
+            for repeat in range(repeats):
+                pair = [("reference", reference), ("job", by_name[name])]
+                costs = {}
+                for role, item in pair if repeat % 2 == 0 else pair[::-1]:
+                    scratch = Path(tmp) / f"{name}.{repeat}.{role}"
+                    costs[role] = probe_cost(item, results / item.name, scratch, steps)
+                    shutil.rmtree(scratch)
+                rows.append(dict(name=name, repeat=repeat, steps=steps, reference_cost=costs["reference"],
+                                 job_cost=costs["job"], speedup=costs["reference"] / costs["job"]))
+                print(f"ablation cost: {name} repeat {repeat}: speed-up {rows[-1]['speedup']:.3f} "
+                      f"(loop s per simulated s: reference {costs['reference']:.1f}, job {costs['job']:.1f})",
+                      flush=True)
+    return pd.DataFrame(rows)
+
+
+def probeable(results: Path = RESULTS) -> list[str]:
+    """Finished jobs with a checkpoint to probe, in list order."""
+    return [item.name for item in jobs() if (results / item.name / "result.json").exists()
+            and any((results / item.name).glob("rotating.*.restart"))]
+
+
 # ---------------------------------------------------------------- aggregate
 
 METRICS = [("mixing_rate_per_s", "ci95_low", "ci95_high", "R_m"),
@@ -250,14 +329,22 @@ def replicate_scatter(table):
     return table
 
 
-def speedups(table):
-    """CPU time of the reference run under the same load (SHARED_CORE_RUNS: the reference; else
-    COST_REFERENCE) over the job's; NaN where that reference has not run."""
+def speedups(table, paired=None):
+    """cpu_speedup: the whole-job CPU time of the reference run under the same load (SHARED_CORE_RUNS: the
+    reference; else COST_REFERENCE) over the job's, NaN where that reference has not run. speedup (and
+    speedup_min / _max over the repeats): the median paired speed-up of `paired` (paired_costs' rows);
+    1 for the REFERENCE, whose deck COST_REFERENCE repeats; NaN for a job not probed."""
     cpu = table.set_index("name")["cpu_time_s"]
     shared = table["name"].isin(SHARED_CORE_RUNS)
     table = table.assign(core=np.where(shared, "shared", "own"))
     base = np.where(shared, cpu.get(REFERENCE, np.nan), cpu.get(COST_REFERENCE, np.nan))
-    return table.assign(speedup=base / table["cpu_time_s"])
+    table = table.assign(cpu_speedup=base / table["cpu_time_s"])
+    summary = {} if paired is None or not len(paired) else \
+        paired.groupby("name")["speedup"].agg(["median", "min", "max"]).to_dict("index")
+    summary[REFERENCE] = dict(median=1.0, min=1.0, max=1.0)
+    for column, statistic in (("speedup", "median"), ("speedup_min", "min"), ("speedup_max", "max")):
+        table[column] = table["name"].map(lambda name: summary.get(name, {}).get(statistic, np.nan))
+    return table
 
 
 def plot(table, path: Path) -> None:
@@ -272,14 +359,16 @@ def plot(table, path: Path) -> None:
     for _, row in table.iterrows():
         colour = {"reduction": "C0", "ablation": "C1", "noise": "0.5"}[row["family"]] if row["name"] != REFERENCE else "k"
         error, half = 100 * row["scene_error"], 100 * row["scene_error_ci95"]
-        cost = 1.0 / row["speedup"]
-        left.errorbar(cost, error, yerr=[[min(half, error)], [half]], fmt="o", color=colour, capsize=3,
-                      markerfacecolor="white" if row.get("core") == "shared" else colour)
+        paired = np.isfinite(row["speedup"])
+        cost = 1.0 / (row["speedup"] if paired else row["cpu_speedup"])
+        xerr = [[cost - 1.0 / row["speedup_max"]], [1.0 / row["speedup_min"] - cost]] if paired else None
+        left.errorbar(cost, error, xerr=xerr, yerr=[[min(half, error)], [half]], fmt="o", color=colour,
+                      capsize=3, markerfacecolor=colour if paired else "white")
         label = row["name"] + (" (bar: its own interval)" if row["name"] == REFERENCE else "")
         left.annotate(label, (cost, error), textcoords="offset points", xytext=(4, 4), fontsize=8)
     left.set_xscale("log")
-    left.set_xlabel("CPU time of the job / CPU time of the reference under the same load, np 1\n"
-                    "(hollow: sessions 2-3, two jobs to a core; filled: alone on a core)")
+    left.set_xlabel("cost against the reference, np 1: paired probes, loop time per simulated second, "
+                    "range of the repeats\n(hollow: not probed, whole-job CPU time against the reference's)")
     left.set_ylabel("whole-scene error against the all add-on run (%)\nRMS of the relative changes of "
                     "R_m, repose angle, E_t, E_r")
     left.set_title("blue: reductions, orange: ablation, grey: replicates", fontsize=10)
@@ -310,7 +399,7 @@ COLUMNS = ["family", "name", "what", "model", "E", "dt", "L", "N", "r_eq", "sigm
            "mixing_rate_per_s", "ci95_low", "ci95_high", "final_lacey", "rate_if1_per_s", "rate_if1_low", "rate_if1_high",
            "repose_deg", "repose_deg_low", "repose_deg_high", "ke_trans_J_per_kg", "ke_trans_J_per_kg_low",
            "ke_trans_J_per_kg_high", "ke_rot_J_per_kg", "ke_rot_J_per_kg_low", "ke_rot_J_per_kg_high", "cpu_time_s", "wall_time_s", "rotate_loop_s",
-           "load_average_1min", "resumed_at_rotate"]
+           "load_average_1min", "resumed_at_rotate"]  # then compare's, speedups' and replicate_scatter's
 
 
 def fit_fixed_if(lacey) -> dict:
@@ -344,7 +433,8 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
     docs.mkdir(parents=True, exist_ok=True)
     if REFERENCE in set(table["name"]):
         table = compare(table, table[table["name"] == REFERENCE].iloc[0].to_dict())
-    table = replicate_scatter(speedups(table))
+    paired = docs / PAIRED_COST
+    table = replicate_scatter(speedups(table, pd.read_csv(paired) if paired.exists() else None))
     for family, filename in (("ablation", "ablation_results.csv"), ("reduction", "model_reduction_results.csv")):
         part = table[(table["family"] == family) | (table["name"] == REFERENCE) | (table["family"] == "noise")]
         part.to_csv(docs / filename, index=False, float_format="%.6g")
@@ -354,7 +444,10 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
 
 
 def main(argv=None) -> None:
-    parser, _ = study.job_list_parser(__doc__, default_np=1)
+    parser, subs = study.job_list_parser(__doc__, default_np=1, extra_commands=("cost",))
+    subs["cost"].add_argument("--steps", type=int, default=PROBE_STEPS, help=f"steps per probe (default {PROBE_STEPS})")
+    subs["cost"].add_argument("--repeats", type=int, default=3, help="probe pairs per job (default 3)")
+    subs["cost"].add_argument("--only", nargs="+", metavar="NAME", help="probe only these jobs (default: all with a checkpoint)")
     args = parser.parse_args(argv)
     items = jobs()
     if args.command == "list":
@@ -371,6 +464,16 @@ def main(argv=None) -> None:
             aggregate()
     elif args.command == "run-one":
         run_one(study.selected_jobs(parser, items, args)[0], args.np)
+    elif args.command == "cost":
+        if args.steps < 1 or args.repeats < 1:
+            parser.error(f"--steps and --repeats must be >= 1, got {args.steps} and {args.repeats}")
+        names = study.selected_jobs(parser, items, args) if args.only else None
+        names = [item.name for item in names] if names else probeable()
+        table = paired_costs(names, args.steps, args.repeats)
+        DOCS.mkdir(parents=True, exist_ok=True)
+        table.to_csv(DOCS / PAIRED_COST, index=False, float_format="%.6g")
+        print(f"ablation cost: {len(names)} job(s), {args.repeats} repeat(s) written to {DOCS / PAIRED_COST}")
+        aggregate()
     else:
         aggregate()
 

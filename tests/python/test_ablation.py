@@ -123,6 +123,8 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
         (results / row["name"] / "result.json").write_text(json.dumps(row))
     time = np.linspace(0, 3, 61)
     pd.DataFrame({"time": time, "lacey": 0.1 + 0.9 * erf(0.5 * time)}).to_csv(results / "addon" / "lacey.csv")
+    docs.mkdir()
+    pd.DataFrame(dict(name=["L0.01"] * 3, speedup=[1.5, 1.9, 1.7])).to_csv(docs / ablation.PAIRED_COST, index=False)
     ablation.aggregate(results, docs)
     abl = pd.read_csv(docs / "ablation_results.csv")
     assert abl.set_index("name").loc["addon", "rate_if1_per_s"] == pytest.approx(0.5, rel=1e-6)
@@ -137,9 +139,12 @@ def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
     e7 = red.set_index("name").loc["E1e7"]
     assert e7["d_repose_rel"] == pytest.approx(0.1)
     assert e7["scene_error"] == pytest.approx(np.sqrt(0.1**2 / 4))
-    assert e7["speedup"] == pytest.approx(600 / 900) and e7["core"] == "shared"  # against the reference's 600 s
+    assert e7["cpu_speedup"] == pytest.approx(600 / 900) and e7["core"] == "shared"  # against the reference's 600 s
+    assert np.isnan(e7["speedup"])  # not probed
     own = red.set_index("name").loc["L0.01"]
-    assert own["speedup"] == pytest.approx(400 / 200) and own["core"] == "own"  # against addon_repeat's 400 s
+    assert own["cpu_speedup"] == pytest.approx(400 / 200) and own["core"] == "own"  # against addon_repeat's 400 s
+    assert (own["speedup"], own["speedup_min"], own["speedup_max"]) == (1.7, 1.5, 1.9)  # paired: median, range
+    assert abl.set_index("name").loc["addon", "speedup"] == 1.0  # the reference is the unit
     assert (docs / "model_reduction_accuracy_vs_time.png").stat().st_size > 10000
 
 
@@ -216,6 +221,51 @@ def test_a_job_stopped_by_a_signal_keeps_the_cpu_time_of_its_ranks(tmp_path):
         ablation.study.run_sampled(busy_rank, tmp_path / "screen.txt", meter)
     elapsed = time.monotonic() - start
     assert 4.0 - 2.5 * meter.SAMPLE_S <= meter.seconds <= elapsed + 0.5, (meter.seconds, elapsed)
+
+
+def test_the_cost_probe_starts_from_the_checkpoint_nearest_the_middle_of_the_rotation(tmp_path):
+    job = ablation.jobs()[0]  # 2 revolutions at 40 rpm: 3 s of rotation
+    (tmp_path / "run_info.txt").write_text("dt 1e-3\n")
+    assert ablation.probe_checkpoint(job, tmp_path) is None
+    for step in (300, 1000, 2000, 2900):
+        (tmp_path / f"rotating.{step}.restart").write_text("")
+    assert ablation.probe_checkpoint(job, tmp_path).name == "rotating.1000.restart"  # 1.0 s and 2.0 s tie at 1.5 s
+    with pytest.raises(ValueError, match="no rotating.*checkpoint"):
+        ablation.probe_cost(job, tmp_path / "empty", tmp_path / "scratch")
+
+
+def test_rotate_runs_reads_the_loop_times_and_steps_of_the_rotate_stage_only(tmp_path):
+    log = tmp_path / "log.liggghts"
+    log.write_text("Loop time of 5 on 1 procs for 100 steps with 300 atoms\n"  # settle: not counted
+                   "rotate: from step 0\n"
+                   "Loop time of 7.5 on 1 procs for 3000 steps with 300 atoms\n"
+                   "Loop time of 2.5 on 2 procs for 1000 steps with 300 atoms\n")
+    assert ablation.rotate_runs(log) == [(7.5, 3000), (2.5, 1000)]
+    assert ablation.rotate_loop_time(log) == 10.0
+    assert ablation.rotate_runs(tmp_path / "missing.log") == [] and np.isnan(ablation.rotate_loop_time(tmp_path / "x"))
+
+
+def test_paired_costs_time_the_reference_and_the_job_back_to_back_in_alternating_order(monkeypatch, tmp_path):
+    timed = []
+    costs = {ablation.COST_REFERENCE: 200.0, "L0.01": 100.0}
+
+    def fake_probe(job, job_dir, scratch, steps):
+        timed.append(job.name)
+        scratch.mkdir()
+        return costs[job.name] * (1.1 if len(timed) == 3 else 1.0)  # one noisy probe
+
+    monkeypatch.setattr(ablation, "probe_cost", fake_probe)
+    table = ablation.paired_costs(["L0.01"], steps=10, repeats=3, results=tmp_path)
+    assert timed == [ablation.COST_REFERENCE, "L0.01", "L0.01", ablation.COST_REFERENCE,
+                     ablation.COST_REFERENCE, "L0.01"]
+    assert list(table["speedup"]) == pytest.approx([2.0, 2.0 / 1.1, 2.0])
+    assert table["speedup"].median() == pytest.approx(2.0)
+
+
+def test_cost_refuses_a_probe_of_no_steps(capsys):
+    with pytest.raises(SystemExit):
+        ablation.main(["cost", "--steps", "0"])
+    assert "--steps and --repeats must be >= 1, got 0 and 3" in capsys.readouterr().err
 
 
 def test_replicate_scatter_gives_a_prediction_interval_for_one_more_reference_run():

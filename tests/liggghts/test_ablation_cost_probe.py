@@ -1,0 +1,37 @@
+"""mk/ablation.py's cost probe on a real, tiny drum job (40 particles, 0.045 s of rotation with a
+checkpoint every 0.01 s): it times exactly the steps asked for, continued from the checkpoint nearest the
+middle of the rotation, and leaves the job's folder as it was."""
+import sys
+from dataclasses import replace
+
+import pytest
+
+from conftest import REPO
+
+sys.path.insert(0, str(REPO / "mk"))
+import ablation  # noqa: E402  (mk/ablation.py)
+
+
+def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_path):
+    tiny = dict(ablation.BASE, N=40, E=1e7, fill_time=0.02, settle_time=0.005, revolutions=0.03,
+                checkpoint_every_s=0.01, dump_every_s=0.005)
+    job = replace(ablation.jobs()[0], variables=tiny)
+    job_dir = tmp_path / job.name
+    job_dir.mkdir()
+    ablation.study.run_deck(job, job_dir, 1)
+    before = sorted(path.name for path in job_dir.iterdir())
+    dt = ablation.study.run_dt(job_dir)
+    checkpoint = ablation.probe_checkpoint(job, job_dir)
+    middle = 0.5 * 0.03 * 60 / 40 / dt
+    assert len(list(job_dir.glob("rotating.*.restart"))) == 4
+    assert abs(int(checkpoint.name.split(".")[1]) - middle) < 0.01 / dt / 2
+
+    scratch = tmp_path / "scratch"
+    cost = ablation.probe_cost(job, job_dir, scratch, steps=200)
+    log = (scratch / "log.liggghts").read_text()
+    assert f"rotate: from step {checkpoint.name.split('.')[1]}" in log and "fill:" not in log
+    runs = ablation.rotate_runs(scratch / "log.liggghts")
+    assert sum(steps for _, steps in runs) == 200
+    assert cost == pytest.approx(sum(seconds for seconds, _ in runs) / (200 * dt))  # loop s per simulated s
+    assert [path.name for path in scratch.glob("rotating.*.restart")] == [checkpoint.name], "no checkpoint of its own"
+    assert sorted(path.name for path in job_dir.iterdir()) == before
