@@ -388,7 +388,8 @@ def plot(table, path: Path) -> None:
     right.legend(fontsize=8)
     right.grid(True, axis="y", alpha=0.3)
     fig.suptitle(f"Demo drum (300 spheroids sigma 1.5, D 100 mm, L 20 mm, 40 rpm, {BASE['revolutions']} rev.)\n"
-                 "one realisation per job and two replicates of the reference; intervals are fit / frame-scatter intervals",
+                 f"one realisation per job and {len(noise)} replicates of the reference; error bars: fit / "
+                 "frame-scatter intervals",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
