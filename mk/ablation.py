@@ -3,7 +3,7 @@
     python mk/ablation.py list
     python mk/ablation.py run       [--np 1] [--only NAME ...]     (runs what is not finished, then aggregates)
     python mk/ablation.py run-one   --index K [--np 1]
-    python mk/ablation.py cost      [--steps 3000] [--repeats 3] [--only NAME ...]   (paired cost probes)
+    python mk/ablation.py cost      [--steps 3000] [--repeats 4] [--only NAME ...]   (paired cost probes)
     python mk/ablation.py aggregate
 
 The demo drum (mk/demo.sh: 300 spheroids sigma = 1.5, D = 100 mm periodic slice L = 20 mm, E = 5 MPa,
@@ -221,7 +221,8 @@ PAIRED_COST = "ablation_paired_cost.csv"
 def probe_checkpoint(job: AblationJob, job_dir: Path) -> Path | None:
     """The job's rotation checkpoint nearest the middle of its rotation (steady flow; the earlier one of
     a tie), None without any."""
-    checkpoints = {int(path.name.split(".")[1]): path for path in job_dir.glob("rotating.*.restart")}
+    checkpoints = {int(match[1]): path for path in job_dir.glob("rotating.*.restart")
+                   if (match := re.fullmatch(r"rotating\.(\d+)\.restart", path.name))}
     if not checkpoints:
         return None
     middle = 0.5 * job.variables["revolutions"] * 60.0 / job.variables["rpm"] / study.run_dt(job_dir)
@@ -246,12 +247,27 @@ def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROB
     return sum(seconds for seconds, _ in runs) / (sum(count for _, count in runs) * dt)
 
 
-def paired_costs(names: list[str], steps: int = PROBE_STEPS, repeats: int = 3, results: Path = RESULTS):
-    """Per job and repeat, the probe costs of COST_REFERENCE and of the job, timed back to back (the
-    reference first in even repeats), and speedup = reference cost / job cost. The reference against
-    itself measures the method's scatter."""
+def merge_paired(rows, path: Path) -> None:
+    """Writes the probe rows of some jobs into the CSV at path, replacing only those jobs' earlier rows."""
     import pandas as pd
 
+    new = pd.DataFrame(rows)
+    if path.exists():
+        old = pd.read_csv(path)
+        new = pd.concat([old[~old["name"].isin(new["name"])], new], ignore_index=True)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    new.to_csv(path, index=False, float_format="%.6g")
+
+
+def paired_costs(names: list[str], steps: int = PROBE_STEPS, repeats: int = 4, results: Path | None = None,
+                 record: Path | None = None):
+    """Per job and repeat, the probe costs of COST_REFERENCE and of the job, timed back to back (the
+    reference first in even repeats), and speedup = reference cost / job cost; each job's rows go into
+    the CSV `record` (merge_paired) as soon as they are measured. The reference against itself measures
+    the method's scatter."""
+    import pandas as pd
+
+    results = results or RESULTS
     by_name = {item.name: item for item in jobs()}
     reference = by_name[COST_REFERENCE]
     rows = []
@@ -269,13 +285,31 @@ def paired_costs(names: list[str], steps: int = PROBE_STEPS, repeats: int = 3, r
                 print(f"ablation cost: {name} repeat {repeat}: speed-up {rows[-1]['speedup']:.3f} "
                       f"(loop s per simulated s: reference {costs['reference']:.1f}, job {costs['job']:.1f})",
                       flush=True)
+            if record is not None:
+                merge_paired(rows[-repeats:], record)
     return pd.DataFrame(rows)
 
 
-def probeable(results: Path = RESULTS) -> list[str]:
-    """Finished jobs with a checkpoint to probe, in list order."""
+def probeable(results: Path | None = None) -> list[str]:
+    """Finished jobs with a checkpoint to probe (in results, default RESULTS), in list order."""
+    results = results or RESULTS
     return [item.name for item in jobs() if (results / item.name / "result.json").exists()
             and any((results / item.name).glob("rotating.*.restart"))]
+
+
+def cost_jobs(parser, items: list, args) -> list[str]:
+    """The jobs `cost` probes: those of --only, else every probeable one but the REFERENCE (the unit); a
+    usage error when COST_REFERENCE or a job asked for cannot be probed."""
+    available = probeable()
+    if COST_REFERENCE not in available:
+        parser.error(f"the cost reference {COST_REFERENCE} has no finished run with a rotating.*.restart "
+                     f"checkpoint in {RESULTS}; run it first (run --only {COST_REFERENCE})")
+    names = [item.name for item in study.selected_jobs(parser, items, args)] if args.only else \
+        [name for name in available if name != REFERENCE]
+    missing = [name for name in names if name not in available]
+    if missing:
+        parser.error(f"not finished or without a rotating.*.restart checkpoint: {', '.join(missing)}")
+    return names
 
 
 # ---------------------------------------------------------------- aggregate
@@ -412,9 +446,11 @@ def fit_fixed_if(lacey) -> dict:
     return dict(rate_if1_per_s=fit.rate, rate_if1_low=fit.ci95[0], rate_if1_high=fit.ci95[1])
 
 
-def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
+def aggregate(results: Path | None = None, docs: Path | None = None) -> None:
+    """The tables and the chart of the finished jobs in results (default RESULTS) into docs (DOCS)."""
     import pandas as pd
 
+    results, docs = results or RESULTS, docs or DOCS
     rows = [json.loads(path.read_text()) for path in sorted(results.glob("*/result.json"))]
     if not rows:
         print(f"ablation: no finished jobs in {results}")
@@ -447,7 +483,8 @@ def aggregate(results: Path = RESULTS, docs: Path = DOCS) -> None:
 def main(argv=None) -> None:
     parser, subs = study.job_list_parser(__doc__, default_np=1, extra_commands=("cost",))
     subs["cost"].add_argument("--steps", type=int, default=PROBE_STEPS, help=f"steps per probe (default {PROBE_STEPS})")
-    subs["cost"].add_argument("--repeats", type=int, default=3, help="probe pairs per job (default 3)")
+    subs["cost"].add_argument("--repeats", type=int, default=4,
+                              help="probe pairs per job, each order equally often when even (default 4)")
     subs["cost"].add_argument("--only", nargs="+", metavar="NAME", help="probe only these jobs (default: all with a checkpoint)")
     args = parser.parse_args(argv)
     items = jobs()
@@ -468,12 +505,9 @@ def main(argv=None) -> None:
     elif args.command == "cost":
         if args.steps < 1 or args.repeats < 1:
             parser.error(f"--steps and --repeats must be >= 1, got {args.steps} and {args.repeats}")
-        names = study.selected_jobs(parser, items, args) if args.only else None
-        names = [item.name for item in names] if names else probeable()
-        table = paired_costs(names, args.steps, args.repeats)
-        DOCS.mkdir(parents=True, exist_ok=True)
-        table.to_csv(DOCS / PAIRED_COST, index=False, float_format="%.6g")
-        print(f"ablation cost: {len(names)} job(s), {args.repeats} repeat(s) written to {DOCS / PAIRED_COST}")
+        names = cost_jobs(parser, items, args)
+        paired_costs(names, args.steps, args.repeats, record=DOCS / PAIRED_COST)
+        print(f"ablation cost: {len(names)} job(s), {args.repeats} repeat(s) each, in {DOCS / PAIRED_COST}")
         aggregate()
     else:
         aggregate()

@@ -135,8 +135,8 @@ def process_tree_cpu(pid: int) -> float:
     stats = {}  # pid -> (parent pid, CPU clock ticks)
     for entry in Path("/proc").iterdir():
         if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            try:  # bytes: a command name cut to 15 bytes need not be valid text
+                fields = (entry / "stat").read_bytes().rsplit(b")", 1)[1].split()
             except OSError:  # exited while scanned
                 continue
             # after the command name: state, ppid, ..., utime stime cutime cstime (stat fields 14-17)
@@ -162,7 +162,10 @@ class TreeCpuMeter:
         self.seconds = 0.0
 
     def sample(self, pid: int) -> None:
-        self.seconds = max(self.seconds, process_tree_cpu(pid))
+        try:
+            self.seconds = max(self.seconds, process_tree_cpu(pid))
+        except (OSError, ValueError, IndexError) as err:  # a missed sample must not stop the job
+            print(f"study: CPU sample of process {pid} failed ({err}); keeping {self.seconds:.1f} s", flush=True)
 
 
 def run_sampled(command: list, screen_path: Path, cpu_meter: TreeCpuMeter | None = None) -> None:
@@ -178,8 +181,12 @@ def run_sampled(command: list, screen_path: Path, cpu_meter: TreeCpuMeter | None
                 except subprocess.TimeoutExpired:
                     if cpu_meter is not None:
                         cpu_meter.sample(process.pid)
-        except BaseException:  # e.g. Ctrl-C: stop the job as subprocess.run would
-            process.kill()
+        except BaseException:  # e.g. Ctrl-C: stop the job; SIGTERM first, so that mpirun stops its ranks
+            process.terminate()
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
             raise
     if process.returncode:
         raise subprocess.CalledProcessError(process.returncode, command)

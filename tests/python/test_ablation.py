@@ -214,13 +214,20 @@ def test_a_job_stopped_by_a_signal_keeps_the_cpu_time_of_its_ranks(tmp_path):
     marker = uuid.uuid4().hex
     busy_rank = ["mpirun", "-np", "1", sys.executable, "-c", f"while True: pass  # {marker}"]
     stop = threading.Timer(4.0, subprocess.run, args=(["pkill", "-TERM", "-f", f"mpirun.*{marker}"],))
+    last_resort = threading.Timer(60.0, subprocess.run, args=(["pkill", "-KILL", "-f", marker],))
     meter = ablation.study.TreeCpuMeter()
     start = time.monotonic()
     stop.start()
-    with pytest.raises(subprocess.CalledProcessError):
-        ablation.study.run_sampled(busy_rank, tmp_path / "screen.txt", meter)
+    last_resort.start()
+    try:
+        with pytest.raises(subprocess.CalledProcessError):
+            ablation.study.run_sampled(busy_rank, tmp_path / "screen.txt", meter)
+    finally:
+        last_resort.cancel()
+        subprocess.run(["pkill", "-KILL", "-f", marker])  # no busy rank outlives the test
     elapsed = time.monotonic() - start
-    assert 4.0 - 2.5 * meter.SAMPLE_S <= meter.seconds <= elapsed + 0.5, (meter.seconds, elapsed)
+    # measured alone: 4.96 s (getrusage: 0.04 s); a busy machine may give the rank less than a core
+    assert 1.0 <= meter.seconds <= elapsed + 0.5, (meter.seconds, elapsed)
 
 
 def test_the_cost_probe_starts_from_the_checkpoint_nearest_the_middle_of_the_rotation(tmp_path):
@@ -255,17 +262,40 @@ def test_paired_costs_time_the_reference_and_the_job_back_to_back_in_alternating
         return costs[job.name] * (1.1 if len(timed) == 3 else 1.0)  # one noisy probe
 
     monkeypatch.setattr(ablation, "probe_cost", fake_probe)
-    table = ablation.paired_costs(["L0.01"], steps=10, repeats=3, results=tmp_path)
+    record = tmp_path / "paired.csv"
+    pd.DataFrame(dict(name=["L0.01", "N150"], repeat=[0, 0], speedup=[9.0, 2.5])).to_csv(record, index=False)
+    table = ablation.paired_costs(["L0.01"], steps=10, repeats=3, results=tmp_path, record=record)
     assert timed == [ablation.COST_REFERENCE, "L0.01", "L0.01", ablation.COST_REFERENCE,
                      ablation.COST_REFERENCE, "L0.01"]
     assert list(table["speedup"]) == pytest.approx([2.0, 2.0 / 1.1, 2.0])
-    assert table["speedup"].median() == pytest.approx(2.0)
+    kept = pd.read_csv(record)  # L0.01's old row replaced, N150's kept
+    assert sorted(kept["name"]) == ["L0.01"] * 3 + ["N150"] and 9.0 not in set(kept["speedup"])
+
+
+def test_cost_names_jobs_it_cannot_probe(monkeypatch, tmp_path, capsys):
+    monkeypatch.setattr(ablation, "RESULTS", tmp_path)
+    monkeypatch.setattr(ablation, "DOCS", tmp_path / "docs")
+
+    def no_probe(*args, **kwargs):
+        raise AssertionError("a refused cost command must not start a probe")
+
+    monkeypatch.setattr(ablation, "probe_cost", no_probe)
+    with pytest.raises(SystemExit):
+        ablation.main(["cost"])
+    assert f"the cost reference {ablation.COST_REFERENCE} has no finished run" in capsys.readouterr().err
+    for name in (ablation.COST_REFERENCE, "L0.01"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "rotating.100.restart").write_text("")
+    (tmp_path / ablation.COST_REFERENCE / "result.json").write_text("{}")  # L0.01 has not finished
+    with pytest.raises(SystemExit):
+        ablation.main(["cost", "--only", "L0.01"])
+    assert "not finished or without a rotating.*.restart checkpoint: L0.01" in capsys.readouterr().err
 
 
 def test_cost_refuses_a_probe_of_no_steps(capsys):
     with pytest.raises(SystemExit):
         ablation.main(["cost", "--steps", "0"])
-    assert "--steps and --repeats must be >= 1, got 0 and 3" in capsys.readouterr().err
+    assert "--steps and --repeats must be >= 1, got 0 and 4" in capsys.readouterr().err
 
 
 def test_replicate_scatter_gives_a_prediction_interval_for_one_more_reference_run():
