@@ -75,12 +75,11 @@ REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction
 # speed-ups, whole-job and paired
 COST_REFERENCE = "addon_repeat"
 PROBE_STEPS = 3000  # rotation steps per cost probe: about 4 s of the reference
-# The jobs of sessions 2 and 3 ran two at a time with both LIGGGHTS processes bound to core 0 (Open MPI's
-# default for every mpirun), which raised their CPU time: the reference took 1031 s that way and 728 s
-# alone on a core (addon_repeat). Their whole-job speed-ups are therefore taken against the reference
-# under the same load; all others against COST_REFERENCE. Re-running these jobs alone empties the set.
-SHARED_CORE_RUNS = {"addon", "stock_surface", "stock_normal", "stock_tangential", "stock_rolling", "stock",
-                    "addon_seed2", "E1e7", "plain_force"}
+# Two jobs of sessions 2 and 3 that were not re-run: they ran two at a time with both LIGGGHTS processes
+# bound to core 0 (Open MPI's default for every mpirun), which raised their CPU time: the reference took
+# 1031 s that way and 728 s alone on a core (addon_repeat). Their whole-job speed-ups are taken against
+# the reference under the same load; all others against COST_REFERENCE.
+SHARED_CORE_RUNS = {"addon", "addon_seed2"}
 
 
 @dataclass(frozen=True)

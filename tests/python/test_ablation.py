@@ -114,7 +114,8 @@ def fake_result(name, family, rate, cpu, repose=30.0):
                 resumed_at_rotate=False, dt=1e-5)
 
 
-def test_aggregate_writes_both_tables_and_the_chart(tmp_path):
+def test_aggregate_writes_both_tables_and_the_chart(tmp_path, monkeypatch):
+    monkeypatch.setattr(ablation, "SHARED_CORE_RUNS", {"addon", "E1e7"})
     results, docs = tmp_path / "results", tmp_path / "docs"
     for row in (fake_result("addon", "ablation", 0.6, 600.0), fake_result("stock", "ablation", 0.5, 700.0),
                 fake_result("E1e7", "reduction", 0.6, 900.0, repose=33.0),
