@@ -121,7 +121,7 @@ def jobs() -> list[AblationJob]:
             contact_settings="curvatureCapFactor 10 energyConsistent off"),
         job("reduction", "L0.04", "slice L = 40 mm (600 particles)", L=0.04, N=600),
         job("reduction", "E1e8", "E = 100 MPa", E=1e8),
-        job("reduction", "E1e9", "E = 1 GPa (paper; ~14x the reference's cost)", E=1e9),
+        job("reduction", "E1e9", "E = 1 GPa (the paper's)", E=1e9),
     ]
 
 
@@ -454,8 +454,11 @@ def aggregate(results: Path | None = None, docs: Path | None = None) -> None:
     if not rows:
         print(f"ablation: no finished jobs in {results}")
         return
-    order = {item.name: k for k, item in enumerate(jobs())}
+    listed = jobs()
+    order = {item.name: k for k, item in enumerate(listed)}
+    labels = {item.name: item.what for item in listed}
     for row in rows:
+        row["what"] = labels.get(row["name"], row.get("what"))  # the job list's words, not those of its run
         job_dir = results / row["name"]
         if (job_dir / "run_info.txt").exists():  # the scene metrics as defined now, from the job's frames
             row.update(job_scene_metrics(job_dir))
