@@ -191,7 +191,7 @@ class Analyser:
     def __call__(self, job: AblationJob, job_dir: Path, wall_time: float) -> dict:
         result = study.analyse(job, job_dir, wall_time)
         result.update(job_scene_metrics(job_dir), family=job.study, what=job.what,
-                      cpu_time_s=self.cpu_before + children_cpu() - self.cpu_start, resumed_at_rotate=self.resumed,
+                      cpu_time_s=self.cpu_before + (children_cpu() - self.cpu_start), resumed_at_rotate=self.resumed,
                       rotate_loop_s=rotate_loop_time(job_dir / "log.liggghts"), load_average_1min=os.getloadavg()[0])
         return result
 
