@@ -64,7 +64,7 @@ study: liggghts
 ablation: liggghts
 	nice -n 10 $(PYTHON) mk/ablation.py run --np 1
 
-# The ablation's speed-ups measured side by side (about 12 min): each finished job and the reference,
+# The ablation's speed-ups measured side by side (about 27 min for 19 jobs): each finished job and the reference,
 # timed back to back from their mid-rotation checkpoints -> docs/ablation_paired_cost.csv, re-aggregated.
 # Run it with nothing else on the machine.
 ablation-cost: liggghts

@@ -217,11 +217,17 @@ def run_one(item: AblationJob, np_ranks: int) -> None:
 PAIRED_COST = "ablation_paired_cost.csv"
 
 
+def checkpoint_step(path: Path) -> int | None:
+    """The step of a rotating.<step>.restart checkpoint, None for any other name."""
+    match = re.fullmatch(r"rotating\.(\d+)\.restart", path.name)
+    return int(match[1]) if match else None
+
+
 def probe_checkpoint(job: AblationJob, job_dir: Path) -> Path | None:
     """The job's rotation checkpoint nearest the middle of its rotation (steady flow; the earlier one of
     a tie), None without any."""
-    checkpoints = {int(match[1]): path for path in job_dir.glob("rotating.*.restart")
-                   if (match := re.fullmatch(r"rotating\.(\d+)\.restart", path.name))}
+    checkpoints = {checkpoint_step(path): path for path in job_dir.glob("rotating.*.restart")
+                   if checkpoint_step(path) is not None}
     if not checkpoints:
         return None
     middle = 0.5 * job.variables["revolutions"] * 60.0 / job.variables["rpm"] / study.run_dt(job_dir)
@@ -237,7 +243,7 @@ def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROB
     scratch.mkdir(parents=True)
     shutil.copy2(checkpoint, scratch)
     dt = study.run_dt(job_dir)
-    end_s = (int(checkpoint.name.split(".")[1]) + steps - 0.5) * dt  # the deck rounds the rotation's steps up
+    end_s = (checkpoint_step(checkpoint) + steps - 0.5) * dt  # the deck rounds the rotation's steps up
     variables = dict(job.variables, revolutions=end_s * job.variables["rpm"] / 60.0, checkpoint_every_s=2 * end_s)
     study.run_deck(replace(job, variables=variables), scratch, 1)
     runs = rotate_runs(scratch / "log.liggghts")
