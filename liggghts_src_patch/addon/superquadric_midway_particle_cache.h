@@ -1,5 +1,5 @@
 // Per-particle data of the superquadric midway add-on, indexed like LIGGGHTS's atom arrays (local and
-// ghost atoms): the Shape with its evaluation path, the Pose, and the solver counts of the current
+// ghost atoms): the Shape with its evaluation path, the Pose (with an ellipsoid's world quadric), and the solver counts of the current
 // step. Header-only C++17, no LIGGGHTS includes; atom_style superquadric/midway owns one, and
 // surface superquadric/midway keeps its own when the stock atom style is used.
 //
@@ -52,18 +52,20 @@ class ParticleCache {
       if (!e.shapeValid) return e.shape;
       std::copy(key, key + 5, e.shapeKey);
       e.shape = makeShape(key[0], key[1], key[2], key[3], key[4]);
+      e.poseValid = false;  // its quadric belongs to the old shape
     }
     return e.shape;
   }
 
-  // Pose of particle k at centre x and quaternion q (w, x, y, z).
-  const Pose& pose(int k, const double x[3], const double q[4]) {
+  // Pose of particle k at centre x and quaternion q (w, x, y, z), with the world-frame quadric of an
+  // ellipsoid attached (withQuadric); `shape` is what shape(k, ...) returned this step.
+  const Pose& pose(int k, const double x[3], const double q[4], const Shape& shape) {
     reserve(k + 1);
     Entry& e = entries_[k];
     const double key[7] = {x[0], x[1], x[2], q[0], q[1], q[2], q[3]};
     if (!e.poseValid || !equal(e.poseKey, key, 7)) {
       std::copy(key, key + 7, e.poseKey);
-      e.pose = makePose(Vec3{x[0], x[1], x[2]}, q[0], q[1], q[2], q[3]);
+      e.pose = withQuadric(shape, makePose(Vec3{x[0], x[1], x[2]}, q[0], q[1], q[2], q[3]));
       e.poseValid = true;
     }
     return e.pose;

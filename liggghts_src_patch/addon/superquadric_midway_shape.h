@@ -16,60 +16,16 @@
 #ifndef SUPERQUADRIC_MIDWAY_SHAPE_H
 #define SUPERQUADRIC_MIDWAY_SHAPE_H
 
+#include "superquadric_midway_algebra.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 
 namespace sqmidway {
-
-// ---------------------------------------------------------------- small vector algebra
-struct Vec3 {
-  double x = 0.0, y = 0.0, z = 0.0;
-  double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
-  double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
-};
-inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-inline Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-inline bool isFinite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
-
-struct Mat3 {
-  double m[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
-};
-inline Vec3 operator*(const Mat3& A, const Vec3& v) {
-  Vec3 r;
-  for (int k = 0; k < 3; ++k) r[k] = A.m[k][0] * v.x + A.m[k][1] * v.y + A.m[k][2] * v.z;
-  return r;
-}
-inline Vec3 transposeTimes(const Mat3& A, const Vec3& v) {
-  Vec3 r;
-  for (int k = 0; k < 3; ++k) r[k] = A.m[0][k] * v.x + A.m[1][k] * v.y + A.m[2][k] * v.z;
-  return r;
-}
-inline double trace(const Mat3& A) { return A.m[0][0] + A.m[1][1] + A.m[2][2]; }
-inline Mat3 operator*(const Mat3& A, const Mat3& B) {
-  Mat3 C;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) C.m[i][j] += A.m[i][k] * B.m[k][j];
-  return C;
-}
-inline Mat3 transpose(const Mat3& A) {
-  Mat3 T;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) T.m[i][j] = A.m[j][i];
-  return T;
-}
-// R S R^T: a body-frame tensor seen in the world frame.
-inline Mat3 rotateTensor(const Mat3& R, const Mat3& S) { return R * S * transpose(R); }
 
 // ---------------------------------------------------------------- shape
 // Evaluation path, chosen once per particle by makeShape. A more general path is always valid for a
@@ -81,6 +37,7 @@ struct Shape {
   double n1 = 2.0, n2 = 2.0;          // LIGGGHTS blockiness[0], blockiness[1]
   ShapePath path = ShapePath::SPHERE;
   double volumeEquivalentRadius = 1.0;
+  double dualN1 = 2.0, dualN2 = 2.0;  // n / (n - 1): the exponents of the support function
 };
 
 // Volume of F <= 0: cross-sections are superellipses of exponent n2, scaled by (1-|z/c|^n1)^(1/n1).
@@ -110,14 +67,22 @@ inline Shape makeShape(double a, double b, double c, double n1, double n2) {
   const bool equalAxes = std::fabs(a - b) <= tol * a && std::fabs(a - c) <= tol * a;
   s.path = quadric ? (equalAxes ? ShapePath::SPHERE : ShapePath::ELLIPSOID) : ShapePath::GENERAL;
   if (quadric) { s.n1 = 2.0; s.n2 = 2.0; }
+  s.dualN1 = s.n1 / (s.n1 - 1.0);
+  s.dualN2 = s.n2 / (s.n2 - 1.0);
   s.volumeEquivalentRadius = std::cbrt(3.0 * superquadricVolume(a, b, c, s.n1, s.n2) / (4.0 * 3.14159265358979323846));
   return s;
 }
 
 // ---------------------------------------------------------------- pose
+// Ellipsoids (and spheres) also carry their world-frame quadric once withQuadric has run: the gauge is
+// H(X) = sqrt(y^T M y), y = X - centre, with M = R diag(a^-2, b^-2, c^-2) R^T, and the support function
+// is h(n) = sqrt(n^T W n) with W = M^-1 = R diag(a^2, b^2, c^2) R^T. Every ellipsoid formula then needs
+// no round trip through the body frame. Without it the body-frame formulas are used (same values).
 struct Pose {
   Vec3 centre;
   Mat3 rotation;  // body -> world: X = centre + rotation * x
+  Mat3 quadric, inverseQuadric;  // M and W, valid only if hasQuadric
+  bool hasQuadric = false;
 };
 
 // Quaternion (w, x, y, z) as LIGGGHTS stores it (atom->quaternion); the matrix is
@@ -135,6 +100,17 @@ inline Pose makePose(const Vec3& centre, double qw, double qx, double qy, double
 }
 inline Vec3 toBody(const Pose& p, const Vec3& X) { return transposeTimes(p.rotation, X - p.centre); }
 inline Vec3 toWorld(const Pose& p, const Vec3& x) { return p.centre + p.rotation * x; }
+
+// The pose with the world-frame quadric of `shape` attached (the pose itself for GENERAL shapes).
+inline Pose withQuadric(const Shape& shape, Pose p) {
+  if (shape.path == ShapePath::GENERAL || p.hasQuadric) return p;
+  p.quadric = rotateDiagonal(p.rotation, {1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)});
+  p.inverseQuadric = rotateDiagonal(p.rotation, {shape.a * shape.a, shape.b * shape.b, shape.c * shape.c});
+  p.hasQuadric = true;
+  return p;
+}
+// True where the closed world-frame formulas of an ellipsoid apply.
+inline bool usesQuadric(const Shape& shape, const Pose& p) { return p.hasQuadric && shape.path != ShapePath::GENERAL; }
 
 // ---------------------------------------------------------------- gauge evaluation
 // Value, gradient and Hessian of either the gauge H (body frame, from evaluateGaugeBody) or the
@@ -253,7 +229,21 @@ inline FunctionEval evaluateGaugeBody(const Shape& shape, const Vec3& x, bool wi
 
 // Normalised shape function G = H - 1 at a world point, with world-frame gradient and Hessian.
 // A sphere's gauge does not depend on the orientation, so the SPHERE path skips both rotations.
+// With the world-frame quadric M (withQuadric): u = M y, H = sqrt(y.u), grad H = u / H, Hess H = (M - grad H grad H^T) / H.
 inline FunctionEval evaluateShapeFunction(const Shape& shape, const Pose& pose, const Vec3& X, bool withHessian) {
+  if (usesQuadric(shape, pose)) {
+    const Vec3 y = X - pose.centre, u = pose.quadric * y;
+    FunctionEval e;
+    const double H = std::sqrt(dot(y, u));
+    e.value = H - 1.0;
+    if (!(H > 0.0)) return e;  // centre: gradient undefined, left zero (callers treat as degenerate)
+    const double inv = 1.0 / H;
+    e.gradient = inv * u;
+    if (withHessian)
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l) e.hessian.m[k][l] = (pose.quadric.m[k][l] - e.gradient[k] * e.gradient[l]) * inv;
+    return e;
+  }
   const bool sphere = shape.path == ShapePath::SPHERE;
   FunctionEval e = evaluateGaugeBody(shape, sphere ? X - pose.centre : toBody(pose, X), withHessian);
   e.value -= 1.0;
@@ -262,37 +252,6 @@ inline FunctionEval evaluateShapeFunction(const Shape& shape, const Pose& pose, 
     if (withHessian) e.hessian = rotateTensor(pose.rotation, e.hessian);
   }
   return e;
-}
-
-// Point of the surface whose outward normal is `direction` (body frame, any length): the gradient
-// of the dual norm, ||(||(a u, b v)||_q2, c w)||_q1 with 1/q + 1/n = 1, for the nested gauge.
-inline Vec3 supportPointBody(const Shape& shape, const Vec3& direction) {
-  const double axes[3] = {shape.a, shape.b, shape.c};
-  double v[3] = {axes[0] * direction.x, axes[1] * direction.y, axes[2] * direction.z};
-  double s[3];
-  if (shape.path == ShapePath::GENERAL) {
-    const double m = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
-    for (double& vk : v) vk /= m;
-    const detail::PNorm2 inner = detail::pNorm2(v[0], v[1], shape.n2 / (shape.n2 - 1.0), false);
-    const detail::PNorm2 outer = detail::pNorm2(inner.value, v[2], shape.n1 / (shape.n1 - 1.0), false);
-    s[0] = outer.du * inner.du;
-    s[1] = outer.du * inner.dv;
-    s[2] = outer.dv;
-  } else {
-    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    for (int k = 0; k < 3; ++k) s[k] = v[k] / len;
-  }
-  return {axes[0] * s[0], axes[1] * s[1], axes[2] * s[2]};
-}
-
-// Mean curvature (Wang & Ji eq. 6, sign chosen positive for a convex surface) of the level set of
-// the gauge through x (body frame). Any function with the same level set gives the same value.
-inline double meanCurvatureBody(const Shape& shape, const Vec3& x) {
-  const FunctionEval e = evaluateGaugeBody(shape, x, true);
-  const Vec3& g = e.gradient;
-  const double g2 = dot(g, g);
-  const double gHg = dot(g, e.hessian * g);
-  return (g2 * trace(e.hessian) - gHg) / (2.0 * g2 * std::sqrt(g2));
 }
 
 }  // namespace sqmidway

@@ -23,10 +23,12 @@
                     history values = 0 (what surfacesClose does for spheres)
      per particle:  shape, pose and solver counts in sqmidway::ParticleCache
                     (atom_style superquadric/midway's, else its own)
-     history: sqmidway_warm (flag, offset x/y/z, mu): the midway point of
+     history: sqmidway_warm (state: 0 none, 1 apart, 2 touching; offset
+              x/y/z, mu; last separating box axis + 1; the change of offset
+              and mu over the last step, to extrapolate): the midway point of
               the previous step, relative to the centre of the particle
               with the lower tag, so both ranks and both orders of a pair
-              solve the same problem; sqmidway_reff: the mean-curvature R*
+              solve the same problem; a touching pair skips the pre-screens; sqmidway_reff: the mean-curvature R*
               (eq. 6, capped) for `hertz/curvature`, published through
               cmb->add_history_offset("sqmidway_reff"); sqmidway_ri, sqmidway_rj:
               the capped local radii R_i, R_j of sidata.i and sidata.j at their
@@ -83,7 +85,9 @@ namespace ContactModels
   template<>
   class SurfaceModel<SURFACE_SUPERQUADRIC_MIDWAY> : public SurfaceModelBase
   {
-    enum { WARM_FLAG = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU };
+    // The warm-start history: a state, the midway point (offset x/y/z, mu) and the last separating box axis + 1.
+    enum { WARM_STATE = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU, WARM_AXIS, WARM_DX, WARM_DY, WARM_DZ, WARM_DMU };
+    enum { STATE_NONE = 0, STATE_APART = 1, STATE_TOUCHING = 2 };
     enum { GRADIENT_VALUES = 10 };
     int warm_offset;
     int reff_offset;
@@ -103,7 +107,8 @@ namespace ContactModels
       if (!bad.empty()) error->one(FLERR, ("surface superquadric/midway: " + bad).c_str());
       return shape;
     }
-    sqmidway::Pose poseOf(int k) { return cache->pose(k, atom->x[k], atom->quaternion[k]); }
+    // After shapeOf(k) in the same step (the pose carries the shape's world quadric).
+    const sqmidway::Pose & poseOf(int k) { return cache->pose(k, atom->x[k], atom->quaternion[k], shapeOf(k)); }
     void recordSolve(int k, int iterations, int fallbacks, bool failed)
     {
       cache->record(k, update->ntimestep, iterations, fallbacks, failed);
@@ -134,6 +139,9 @@ namespace ContactModels
       hsetup->add_history_value("sqmidway_wy", "0");
       hsetup->add_history_value("sqmidway_wz", "0");
       hsetup->add_history_value("sqmidway_mu", "0");
+      hsetup->add_history_value("sqmidway_axis", "0");
+      for (const char * name : {"sqmidway_dwx", "sqmidway_dwy", "sqmidway_dwz", "sqmidway_dmu"})
+        hsetup->add_history_value(name, "0");
       reff_offset = hsetup->add_history_value("sqmidway_reff", "0");
       cmb->add_history_offset("sqmidway_reff", reff_offset);
       radius_offset = hsetup->add_history_value("sqmidway_ri", "0");
@@ -150,7 +158,7 @@ namespace ContactModels
     ~SurfaceModel()
     {
       if (comm->me == 0 && screen && (diag.coldSolves + diag.warmSolves + diag.closedFormSolves) > 0)
-        fprintf(screen, "surface superquadric/midway (rank 0): %llu closed-form sphere solves, %llu bounding-box "
+        fprintf(screen, "surface superquadric/midway (rank 0): %llu closed-form sphere solves, %llu pre-screen "
                 "rejections, %llu cold solves (mean %.2f Newton iterations), "
                 "%llu warm solves (mean %.2f), %llu line-searched and %llu bisection fallbacks, %llu failures\n",
                 (unsigned long long)diag.closedFormSolves, (unsigned long long)diag.prescreened,
@@ -187,28 +195,37 @@ namespace ContactModels
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
       cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
       const sqmidway::Shape & shapeA = shapeOf(a), & shapeB = shapeOf(b);
-      const sqmidway::Pose poseA = poseOf(a), poseB = poseOf(b);
+      const sqmidway::Pose & poseA = poseOf(a), & poseB = poseOf(b);
 
       sqmidway::MidwayPoint warm;
-      const bool haveWarm = hist && hist[warm_offset + WARM_FLAG] > 0.5;
-      if (haveWarm) {
-        warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
-        warm.mu = hist[warm_offset + WARM_MU];
+      warm.mu = 0.0;  // no midway point unless the history has one
+      if (hist) {
+        const double state = hist[warm_offset + WARM_STATE];
+        if (state > 0.5) {
+          warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
+          warm.mu = hist[warm_offset + WARM_MU];
+          warm.offsetChange = sqmidway::Vec3{hist[warm_offset + WARM_DX], hist[warm_offset + WARM_DY], hist[warm_offset + WARM_DZ]};
+          warm.muChange = hist[warm_offset + WARM_DMU];
+          warm.touching = state > 1.5;
+        }
+        warm.separatingAxis = static_cast<int>(hist[warm_offset + WARM_AXIS]) - 1;
       }
-      const sqmidway::PairContact c =
-          sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, haveWarm ? &warm : nullptr, solver, diag);
+      const sqmidway::PairContact c = sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, hist ? &warm : nullptr, solver, diag);
       const bool failed = c.status == sqmidway::ContactStatus::FAILED;
       recordSolve(sidata.i, c.iterations, c.fallbacks, failed);
       if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, c.fallbacks, failed);
 
       if (failed) countFailure("pair");
       if (hist) {
-        const bool usable = !failed && sqmidway::isUsable(c.midway);
-        hist[warm_offset + WARM_FLAG] = usable ? 1.0 : 0.0;  // otherwise the next step starts cold
+        const bool usable = !failed && sqmidway::isUsable(c.midway);  // otherwise the next step starts cold
+        hist[warm_offset + WARM_STATE] = !usable ? STATE_NONE : (c.midway.touching ? STATE_TOUCHING : STATE_APART);
         if (usable) {
           put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
           hist[warm_offset + WARM_MU] = c.midway.mu;
+          put(c.midway.offsetChange, &hist[warm_offset + WARM_DX]);
+          hist[warm_offset + WARM_DMU] = c.midway.muChange;
         }
+        hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
         separated(sidata);
@@ -220,17 +237,16 @@ namespace ContactModels
       put(sign * c.normal, sidata.en);
       put(c.contactPoint, sidata.contact_point);
       if (hist) hist[gradient_offset] = 0.0;
-      sqmidway::ContactGradient g;
-      if (energyConsistent && hist && sqmidway::contactGradient(shapeA, poseA, shapeB, poseB, c, solver, g)) {
-        // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n (grad delta + delta/(5 R*) grad R*),
-        // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
-        const double w = c.overlap / (5.0 * c.effectiveRadius);
-        auto combined = [&](const sqmidway::Vec3 & dOverlap, const sqmidway::Vec3 & dRadius) { return -1.0 * (dOverlap + w * dRadius); };
-        const sqmidway::RigidGradient & o = g.overlap, & r = g.effectiveRadius;
+      sqmidway::RigidGradient g;
+      // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n grad(delta + delta/(5 R*) R*),
+      // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
+      const double radiusWeight = c.overlap / (5.0 * c.effectiveRadius);
+      if (energyConsistent && hist &&
+          sqmidway::potentialGradient(shapeA, poseA, shapeB, poseB, c, radiusWeight, solver, g)) {
         hist[gradient_offset] = 1.0;
-        put(iFirst ? combined(o.centreI, r.centreI) : combined(o.centreJ, r.centreJ), &hist[gradient_offset + 1]);
-        put(iFirst ? combined(o.rotationI, r.rotationI) : combined(o.rotationJ, r.rotationJ), &hist[gradient_offset + 4]);
-        put(iFirst ? combined(o.rotationJ, r.rotationJ) : combined(o.rotationI, r.rotationI), &hist[gradient_offset + 7]);
+        put(-1.0 * (iFirst ? g.centreI : g.centreJ), &hist[gradient_offset + 1]);
+        put(-1.0 * (iFirst ? g.rotationI : g.rotationJ), &hist[gradient_offset + 4]);
+        put(-1.0 * (iFirst ? g.rotationJ : g.rotationI), &hist[gradient_offset + 7]);
       }
       sidata.deltan = c.overlap;
       sidata.reff = sidata.radi * sidata.radj / (sidata.radi + sidata.radj);

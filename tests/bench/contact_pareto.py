@@ -133,10 +133,16 @@ def print_default_table(df, title):
 
 
 def cost_ratios(results):
-    """stock / add-on ratio of the mean ns per contact of the default settings, per start."""
+    """stock / add-on ratio of the mean ns per contact of the default settings, per start: over all pairs
+    (columns cold, warm) and over the ellipsoid pairs, n = 2 (cold_ellipsoids, warm_ellipsoids)."""
     default = results[results.default_setting == 1]
-    means = default.groupby(["start", "method"])["ns_per_call"].mean()
-    return {start: means[start, "stock"] / means[start, "addon"] for start in ("cold", "warm")}
+    ratios = {}
+    for suffix, part in (("", default), ("_ellipsoids", default[default.n == 2.0])):
+        means = part.groupby(["start", "method"])["ns_per_call"].mean()
+        for start in ("cold", "warm"):
+            ratios[start + suffix] = (means[start, "stock"] / means[start, "addon"]
+                                      if (start, "addon") in means.index else float("nan"))
+    return ratios
 
 
 def timed_runs(args):
@@ -179,9 +185,11 @@ def main(argv=None):
     summary.to_csv(args.out / "contact_pareto.csv", index=False, float_format="%.4g")
     plot(summary, args.out / "contact_pareto.png")
     print_summary(df, summary)
-    print("\nstock / add-on cost of the default settings, each run on its own (interleaved on the same pairs):")
-    for start in ("cold", "warm"):
-        print(f"  {start}: " + ", ".join(f"{v:.2f}" for v in ratios[start]) + f"; median {ratios[start].median():.2f}")
+    print("\nstock / add-on cost of the default settings, each run on its own (interleaved on the same pairs), "
+          "and its inverse add-on / stock:")
+    for column in ratios.columns:
+        print(f"  {column}: " + ", ".join(f"{v:.2f}" for v in ratios[column]) + f"; median {ratios[column].median():.2f}"
+              f" (add-on / stock {1.0 / ratios[column].median():.2f})")
     ratios.to_csv(args.out / "contact_pareto_cost_ratios.csv", index_label="run", float_format="%.4g")
     print(f"\nwrote {args.out / 'contact_pareto.csv'} and {args.out / 'contact_pareto.png'}")
 

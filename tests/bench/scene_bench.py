@@ -14,6 +14,7 @@ Comm / Other breakdown):
   a bed is filled and settled once (untimed, cached under build/bench/scene_drum/); each timed run
   restarts from it and rotates the drum for --rotate seconds at 30 rpm.
 Models: `sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`.
+`--baseline PATH` adds add-on runs with another LIGGGHTS build, labelled e.g. `addon baseline`.
 `--n 2 2.001` adds runs of the superquadric models with blockiness 2.001, labelled e.g. `addon n2.001`:
 a negligible change of shape that takes the add-on off its sphere and ellipsoid paths, so the
 ratio to `addon` is what those fast paths save. `--drum-wall mesh primitive` likewise adds drum runs
@@ -49,10 +50,10 @@ TARGET_SPEEDUP = 1.8            # np 1 -> np 2, at least, at 10,000 particles
 SPEEDUP_TARGET_N = 10000
 
 
-def run_deck(deck: str, variables: dict, np_: int, cwd: str) -> str:
+def run_deck(deck: str, variables: dict, np_: int, cwd: str, binary: Path = LIGGGHTS) -> str:
     """Run inputs/<deck> on np_ ranks; exit with LIGGGHTS's output if it fails, else return stdout."""
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    cmd = ["mpirun", "-np", str(np_), str(LIGGGHTS), "-in", str(REPO / "inputs" / deck),
+    cmd = ["mpirun", "-np", str(np_), str(binary), "-in", str(REPO / "inputs" / deck),
            "-log", str(Path(cwd) / "log.liggghts")]
     for name, value in dict(root=REPO, thermo_every=100000, **variables).items():
         cmd += ["-var", name, str(value)]
@@ -62,33 +63,34 @@ def run_deck(deck: str, variables: dict, np_: int, cwd: str) -> str:
     return proc.stdout
 
 
-def prepared_drum(model: str, sigma: float, n: float, wall: str, args) -> Path:
-    """The directory holding a settled drum bed for this model, sigma, n and wall (filled once, then reused)."""
+def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: Path = LIGGGHTS) -> Path:
+    """The directory holding a settled drum bed for this model, sigma, n, wall and build (filled once, then
+    reused; a restart file holds the contact history in its build's layout)."""
     out = DRUM_CACHE / (f"{model}_sigma{sigma:g}_N{args.N}_dt{args.dt_fraction:g}" + (f"_n{n:g}" if n != 2 else "")
-                        + (f"_{wall}" if wall != "mesh" else ""))
+                        + (f"_{wall}" if wall != "mesh" else "") + ("_baseline" if binary != LIGGGHTS else ""))
     if not (out / "settled.restart").exists():
         out.mkdir(parents=True, exist_ok=True)
         print(f"  preparing the drum bed {out.name} (untimed)", flush=True)
         # the deck always ends with the rotate stage; 1e-9 revolutions make it one step (0 divides by 0)
         run_deck("in.drum_periodic", dict(DRUM, model=model, sigma=sigma, n=n, drum_wall=wall, N=args.N, out=out,
                                           dt_fraction=args.dt_fraction, fill_time=args.fill,
-                                          settle_time=args.settle, revolutions=1e-9), 1, str(out))
+                                          settle_time=args.settle, revolutions=1e-9), 1, str(out), binary)
     return out
 
 
-def run_scene(scene: str, model: str, sigma: float, n: float, wall: str, np_: int, args) -> dict:
+def run_scene(scene: str, model: str, sigma: float, n: float, wall: str, np_: int, args, binary: Path = LIGGGHTS) -> dict:
     with tempfile.TemporaryDirectory() as scratch:
         if scene == "packing":
             width = 0.03 * (args.N / 1000) ** 0.5
             stdout = run_deck("in.packing", dict(model=model, sigma=sigma, n=n, N=args.N, W=width, out=scratch,
                                                  dt_fraction=args.dt_fraction, fill_time=args.fill,
-                                                 settle_time=args.settle), np_, scratch)
+                                                 settle_time=args.settle), np_, scratch, binary)
         else:
-            bed = prepared_drum(model, sigma, n, wall, args)
+            bed = prepared_drum(model, sigma, n, wall, args, binary)
             # a rotation of --rotate seconds from the settled bed; its only dump is the first frame
             stdout = run_deck("in.drum_periodic", dict(
                 DRUM, model=model, sigma=sigma, n=n, drum_wall=wall, start="rotate", out=bed, dt_fraction=args.dt_fraction,
-                revolutions=args.rotate * DRUM["rpm"] / 60.0, dump_every_s=1e3), np_, scratch)
+                revolutions=args.rotate * DRUM["rpm"] / 60.0, dump_every_s=1e3), np_, scratch, binary)
     loops = LOOP.findall(stdout)
     if not loops:
         sys.exit(f"{scene} {model} sigma {sigma}: no 'Loop time' line in the output")
@@ -96,7 +98,8 @@ def run_scene(scene: str, model: str, sigma: float, n: float, wall: str, np_: in
     tail = stdout[stdout.rfind("Loop time of"):]
     sections = {name.lower(): float(value) for name, value in SECTION.findall(tail)}
     particle_steps = int(steps) * int(atoms)
-    label = model + (f" n{n:g}" if n != 2 else "") + (f" {wall}" if wall != "mesh" else "")
+    label = model + (f" n{n:g}" if n != 2 else "") + (f" {wall}" if wall != "mesh" else "") + \
+        (" baseline" if binary != LIGGGHTS else "")
     row = dict(scene=scene, model=label, sigma=sigma, n=n, drum_wall=wall, np=np_, atoms=int(atoms), steps=int(steps),
                loop_s=float(seconds), us_per_particle_step=1e6 * float(seconds) / particle_steps * np_)
     for name in ("pair", "neigh", "comm", "other"):
@@ -185,6 +188,9 @@ def main() -> None:
                         help="settle time (s): packing 0.05 (the timed stage), drum 0.1 (preparation)")
     parser.add_argument("--rotate", type=float, default=0.02, help="drum: rotation time (s), the timed stage")
     parser.add_argument("--repeats", type=int, default=1)
+    parser.add_argument("--baseline", type=Path, default=None,
+                        help="another LIGGGHTS build: its add-on runs are interleaved with the others, labelled "
+                             "e.g. `addon baseline`, and compared with this build's")
     parser.add_argument("--csv", type=Path, default=None, help="default docs/bench/scene_bench_<scene>.csv")
     parser.add_argument("--plot-only", action="store_true", help="redraw the chart of an existing --csv, run nothing")
     args = parser.parse_args()
@@ -201,12 +207,13 @@ def main() -> None:
         sys.exit(f"{LIGGGHTS} is missing: run `make liggghts` first")
 
     walls = args.drum_wall if args.scene == "drum" else ["mesh"]
-    jobs = [(m, s, n, w, p) for p in args.np for s in args.sigma for n in args.n for w in walls for m in args.models
-            if m != "sphere" or (s == 1.0 and n == 2.0)]
+    binaries = [LIGGGHTS] + ([args.baseline.resolve()] if args.baseline else [])
+    jobs = [(m, s, n, w, p, b) for p in args.np for s in args.sigma for n in args.n for w in walls for m in args.models
+            for b in binaries if (m != "sphere" or (s == 1.0 and n == 2.0)) and (b == LIGGGHTS or m == "addon")]
     rows = []
     for repeat in range(args.repeats):
-        for model, sigma, n, wall, np_ in jobs:
-            row = run_scene(args.scene, model, sigma, n, wall, np_, args)
+        for model, sigma, n, wall, np_, binary in jobs:
+            row = run_scene(args.scene, model, sigma, n, wall, np_, args, binary)
             row["repeat"] = repeat
             rows.append(row)
             print(f"  {row['model']:6s} sigma {sigma:4.2f} np {np_}: {row['us_per_particle_step']:.3f} us per particle-step, "

@@ -1,10 +1,14 @@
-// The gradients of the overlap and of R* against central finite differences of re-solved contacts,
-// and the invariances that make forces derived from them conserve momentum and angular momentum.
+// The gradients of the overlap and of R* (the forward reference) against central finite differences of
+// re-solved contacts, the invariances that make forces derived from them conserve momentum and angular
+// momentum, and the adjoint potentialGradient that the add-on applies against the reference.
+#include "reference_contact_gradient.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <cstdio>
 
 using namespace sqtest;
 
@@ -44,7 +48,7 @@ TEST(ContactGradient, OverlapAndRadiusGradientsMatchFiniteDifferences) {
     const PairContact c = solve(si, pi, sj, pj);
     ASSERT_EQ(c.status, ContactStatus::CONTACT);
     ContactGradient g;
-    ASSERT_TRUE(contactGradient(si, pi, sj, pj, c, SolverSettings{}, g));
+    ASSERT_TRUE(forwardContactGradient(si, pi, sj, pj, c, SolverSettings{}, g));
     const double h = 1e-6;
     for (int axis = 0; axis < 3; ++axis) {
       Vec3 e;
@@ -84,11 +88,74 @@ TEST(ContactGradient, TwoSpheresGiveTheCentreLineGradient) {
   const PairContact c = solve(si, pi, sj, pj);
   ASSERT_EQ(c.status, ContactStatus::CONTACT);
   ContactGradient g;
-  ASSERT_TRUE(contactGradient(si, pi, sj, pj, c, SolverSettings{}, g));
+  ASSERT_TRUE(forwardContactGradient(si, pi, sj, pj, c, SolverSettings{}, g));
   const Vec3 n = (1.0 / norm(pj.centre - pi.centre)) * (pj.centre - pi.centre);
   EXPECT_NEAR(norm(g.overlap.centreI - n), 0.0, 1e-15);
   EXPECT_NEAR(norm(g.overlap.centreJ + n), 0.0, 1e-15);
   for (const Vec3& zero : {g.overlap.rotationI, g.overlap.rotationJ, g.effectiveRadius.centreI,
                            g.effectiveRadius.rotationI, g.effectiveRadius.centreJ, g.effectiveRadius.rotationJ})
     EXPECT_EQ(norm(zero), 0.0);
+}
+
+namespace {
+
+// A contact of two random superquadrics (blocky or ellipsoids) at an overlap of `overlap` along a random
+// direction, built like the finite-difference test's pairs.
+struct RandomContact {
+  Shape si, sj;
+  Pose pi, pj;
+};
+RandomContact randomContact(std::mt19937& rng, bool blocky, double overlap) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), blockiness(2.0, 8.0), aspect(0.3, 3.0);
+  RandomContact r;
+  r.si = makeShape(0.5, 0.5 * aspect(rng), 0.5 * aspect(rng), blocky ? blockiness(rng) : 2, blocky ? blockiness(rng) : 2);
+  r.sj = makeShape(0.4, 0.6, 0.5 * aspect(rng), blocky ? blockiness(rng) : 2, blocky ? blockiness(rng) : 2);
+  r.pi = poseFromAxisAngle({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 3 * u(rng));
+  r.pj = poseFromAxisAngle({0, 0, 0}, {u(rng), u(rng), u(rng)}, 3 * u(rng));
+  const Vec3 dir{u(rng), u(rng), u(rng)};
+  const Vec3 d = (1.0 / norm(dir)) * dir;
+  const Vec3 supportI = toWorld(r.pi, supportPointBody(r.si, transposeTimes(r.pi.rotation, d)));
+  const Vec3 supportJ = toWorld(r.pj, supportPointBody(r.sj, transposeTimes(r.pj.rotation, -d)));
+  r.pj.centre = supportI - supportJ - overlap * d;
+  return r;
+}
+
+double relativeDifference(const RigidGradient& a, const RigidGradient& b) {
+  const double scale = std::max({norm(a.centreI), norm(a.rotationI), norm(a.centreJ), norm(a.rotationJ)});
+  return std::max({norm(a.centreI - b.centreI), norm(a.rotationI - b.rotationI), norm(a.centreJ - b.centreJ),
+                   norm(a.rotationJ - b.rotationJ)}) / scale;
+}
+
+}  // namespace
+
+TEST(ContactGradient, AdjointPotentialGradientEqualsTheTwelveForwardResponses) {
+  // grad(delta + w R*) by one transposed solve against the reference's grad delta + w grad R*, on
+  // ellipsoids (closed world-frame path) and blocky shapes (body-frame path, central-difference dK).
+  std::mt19937 rng(5);
+  int checked = 0;
+  double worst[2] = {0.0, 0.0};
+  for (int k = 0; k < 400; ++k) {
+    const bool blocky = k % 2 == 1;
+    const RandomContact p = randomContact(rng, blocky, std::pow(10.0, -1.0 - 3.0 * (k % 7) / 6.0));
+    const PairContact c = solve(p.si, p.pi, p.sj, p.pj);
+    ASSERT_EQ(c.status, ContactStatus::CONTACT) << "pair " << k;
+    ContactGradient reference;
+    ASSERT_TRUE(forwardContactGradient(p.si, p.pi, p.sj, p.pj, c, SolverSettings{}, reference));
+    const double w = c.overlap / (5.0 * c.effectiveRadius);
+    RigidGradient expected;
+    expected.centreI = reference.overlap.centreI + w * reference.effectiveRadius.centreI;
+    expected.rotationI = reference.overlap.rotationI + w * reference.effectiveRadius.rotationI;
+    expected.centreJ = reference.overlap.centreJ + w * reference.effectiveRadius.centreJ;
+    expected.rotationJ = reference.overlap.rotationJ + w * reference.effectiveRadius.rotationJ;
+    RigidGradient adjoint;
+    ASSERT_TRUE(potentialGradient(p.si, p.pi, p.sj, p.pj, c, w, SolverSettings{}, adjoint));
+    const double difference = relativeDifference(expected, adjoint);
+    worst[blocky] = std::max(worst[blocky], difference);
+    EXPECT_LT(difference, 1e-12) << "pair " << k << (blocky ? " (blocky)" : " (ellipsoids)");
+    ++checked;
+  }
+  EXPECT_EQ(checked, 400);
+  char worstText[64];
+  std::snprintf(worstText, sizeof worstText, "ellipsoids %.2e, blocky %.2e", worst[0], worst[1]);
+  RecordProperty("worst_relative_difference", worstText);
 }

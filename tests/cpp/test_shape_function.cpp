@@ -147,7 +147,7 @@ TEST(MeanCurvature, EllipsoidCurvatureGradientMatchesFiniteDifferences) {
     const Shape s = k % 10 == 0 ? makeShape(0.7, 0.7, 0.7, 2, 2) : makeShape(axis(rng), axis(rng), axis(rng), 2, 2);
     const Vec3 dir{u(rng), u(rng), u(rng)};
     const Vec3 x = scale(rng) * supportPointBody(s, dir);
-    const Vec3 analytic = detail::meanCurvatureGradientBody(s, x);
+    const Vec3 analytic = meanCurvatureGradientBody(s, x);
     const double h = 1e-5;
     for (int d = 0; d < 3; ++d) {
       Vec3 e;

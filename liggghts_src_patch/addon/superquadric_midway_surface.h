@@ -1,0 +1,189 @@
+// Surface geometry of one superquadric for the midway kernels (header-only C++17, no LIGGGHTS
+// includes): support points and the support function, the distance to the surface along a ray,
+// mean curvature (Wang & Ji eq. 6) and its gradient, and the capped curvature radii of Hertz. Each
+// formula has a world-frame closed form for ellipsoids with their quadric (withQuadric) and a
+// body-frame form for every shape.
+#ifndef SUPERQUADRIC_MIDWAY_SURFACE_H
+#define SUPERQUADRIC_MIDWAY_SURFACE_H
+
+#include "superquadric_midway_shape.h"
+
+#include <cmath>
+#include <limits>
+
+namespace sqmidway {
+
+// ---------------------------------------------------------------- support points
+// Point of the surface whose outward normal is `direction` (body frame, any length): the gradient
+// of the dual norm, ||(||(a u, b v)||_q2, c w)||_q1 with 1/q + 1/n = 1, for the nested gauge.
+inline Vec3 supportPointBody(const Shape& shape, const Vec3& direction) {
+  const double axes[3] = {shape.a, shape.b, shape.c};
+  double v[3] = {axes[0] * direction.x, axes[1] * direction.y, axes[2] * direction.z};
+  double s[3];
+  if (shape.path == ShapePath::GENERAL) {
+    const double m = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+    for (double& vk : v) vk /= m;
+    const detail::PNorm2 inner = detail::pNorm2(v[0], v[1], shape.dualN2, false);
+    const detail::PNorm2 outer = detail::pNorm2(inner.value, v[2], shape.dualN1, false);
+    s[0] = outer.du * inner.du;
+    s[1] = outer.du * inner.dv;
+    s[2] = outer.dv;
+  } else {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k) s[k] = v[k] / len;
+  }
+  return {axes[0] * s[0], axes[1] * s[1], axes[2] * s[2]};
+}
+
+// The same point for a world-frame direction (any length): with the quadric, centre + W n / sqrt(n^T W n).
+inline Vec3 supportPoint(const Shape& shape, const Pose& pose, const Vec3& direction) {
+  if (usesQuadric(shape, pose)) {
+    const Vec3 Wn = pose.inverseQuadric * direction;
+    return pose.centre + (1.0 / std::sqrt(dot(direction, Wn))) * Wn;
+  }
+  return toWorld(pose, supportPointBody(shape, transposeTimes(pose.rotation, direction)));
+}
+
+// Support function h(n) = max over the particle of n . (X - centre), for a unit n. Two particles with
+// h_i(n) + h_j(-n) < n . (c_j - c_i) are separated by a plane normal to n.
+inline double supportFunction(const Shape& shape, const Pose& pose, const Vec3& direction) {
+  if (usesQuadric(shape, pose)) return std::sqrt(quadraticForm(pose.inverseQuadric, direction));
+  return dot(direction, supportPoint(shape, pose, direction) - pose.centre);
+}
+
+// ---------------------------------------------------------------- ray distance
+// Stable root alpha > 0 of inside + 2 pq alpha + qq alpha^2 = 0 with inside < 0 (a point inside an
+// ellipsoid, a ray out of it); NaN otherwise.
+inline double rayQuadricRoot(double inside, double pq, double qq) {
+  if (!(inside < 0.0 && qq > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double root = std::sqrt(pq * pq - qq * inside);
+  return pq >= 0.0 ? -inside / (pq + root) : (root - pq) / qq;
+}
+
+// Root alpha > 0 of G(X + alpha dir) for X inside (G(X) < 0). G is convex along the ray, so the root is
+// unique. Spheres and ellipsoids: |p + alpha q| = 1 in the scaled body frame, a quadratic (its stable
+// root. Otherwise safeguarded Newton, bisection whenever Newton leaves the bracket. NaN if none is found.
+inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3& X, const Vec3& dir, double length) {
+  if (usesQuadric(shape, pose)) {  // (y + alpha dir)^T M (y + alpha dir) = 1
+    const Vec3 y = X - pose.centre, Md = pose.quadric * dir;
+    return rayQuadricRoot(dot(y, pose.quadric * y) - 1.0, dot(y, Md), dot(dir, Md));
+  }
+  if (shape.path != ShapePath::GENERAL) {
+    const Vec3 x = toBody(pose, X), d = transposeTimes(pose.rotation, dir);
+    const Vec3 p{x.x / shape.a, x.y / shape.b, x.z / shape.c}, q{d.x / shape.a, d.y / shape.b, d.z / shape.c};
+    return rayQuadricRoot(dot(p, p) - 1.0, dot(p, q), dot(q, q));
+  }
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  double alpha = 0.0;
+  FunctionEval e = evaluateShapeFunction(shape, pose, X, false);
+  if (!(e.value < 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 100; ++k) {
+    const double slope = dot(e.gradient, dir);
+    double next = slope > 0.0 ? alpha - e.value / slope : std::numeric_limits<double>::quiet_NaN();
+    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * length;
+    const bool settled = std::fabs(next - alpha) <= 4.0 * std::numeric_limits<double>::epsilon() * (length + next);
+    alpha = next;
+    e = evaluateShapeFunction(shape, pose, X + alpha * dir, false);
+    if (!std::isfinite(e.value)) return std::numeric_limits<double>::quiet_NaN();
+    if (settled || e.value == 0.0) return alpha;
+    (e.value < 0.0 ? lo : hi) = alpha;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// ---------------------------------------------------------------- mean curvature
+// Mean curvature (Wang & Ji eq. 6, sign chosen positive for a convex surface) of the level set of
+// a function, from its gradient and Hessian e; any function with the same level set gives the same value.
+inline double levelSetMeanCurvature(const FunctionEval& e) {
+  const double g2 = dot(e.gradient, e.gradient);
+  return (g2 * trace(e.hessian) - dot(e.gradient, e.hessian * e.gradient)) / (2.0 * g2 * std::sqrt(g2));
+}
+// The gauge's, through the body point x.
+inline double meanCurvatureBody(const Shape& shape, const Vec3& x) {
+  return levelSetMeanCurvature(evaluateGaugeBody(shape, x, true));
+}
+
+
+namespace detail {
+// Mean curvature of the level sets of x^T M x (an ellipsoid's) at u = M x: K = (tr M |u|^2 - u.Mu) / (2 |u|^3),
+// and dK/du (the gradient in x is M dK/du).
+inline double quadricMeanCurvature(double traceM, const Vec3& u, const Vec3& Mu) {
+  const double u2 = dot(u, u);
+  return (traceM * u2 - dot(u, Mu)) / (2.0 * u2 * std::sqrt(u2));
+}
+inline Vec3 quadricMeanCurvatureSlope(double traceM, const Vec3& u, const Vec3& Mu) {
+  const double u2 = dot(u, u), len = std::sqrt(u2);
+  return (1.0 / (len * u2)) * (traceM * u - Mu) - (1.5 * (traceM * u2 - dot(u, Mu)) / (u2 * u2 * len)) * u;
+}
+}  // namespace detail
+
+// Mean curvature of the level set through the world point X.
+inline double meanCurvature(const Shape& shape, const Pose& pose, const Vec3& X) {
+  if (usesQuadric(shape, pose)) {
+    const Vec3 u = pose.quadric * (X - pose.centre);
+    return detail::quadricMeanCurvature(trace(pose.quadric), u, pose.quadric * u);
+  }
+  return meanCurvatureBody(shape, toBody(pose, X));
+}
+
+// Gradient of the mean curvature in the body frame. Spheres and ellipsoids in closed form: their level
+// sets are those of x^T M x, M = diag(a^-2, b^-2, c^-2), so grad K = M dK/du at u = M x. General shapes
+// by central differences (they need third derivatives of the gauge otherwise); the step is far above
+// round-off and far below the size.
+inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
+  if (shape.path != ShapePath::GENERAL) {
+    const Vec3 m{1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)};
+    const Vec3 u{m.x * x.x, m.y * x.y, m.z * x.z}, mTimesU{m.x * u.x, m.y * u.y, m.z * u.z};
+    const Vec3 dKdu = detail::quadricMeanCurvatureSlope(m.x + m.y + m.z, u, mTimesU);
+    return {m.x * dKdu.x, m.y * dKdu.y, m.z * dKdu.z};
+  }
+  const double h = 1e-5 * shape.volumeEquivalentRadius;
+  Vec3 g;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e;
+    e[k] = h;
+    g[k] = (meanCurvatureBody(shape, x + e) - meanCurvatureBody(shape, x - e)) / (2.0 * h);
+  }
+  return g;
+}
+
+// Gradient of the mean curvature at the world point X, in the world frame.
+inline Vec3 meanCurvatureGradient(const Shape& shape, const Pose& pose, const Vec3& X) {
+  if (usesQuadric(shape, pose)) {
+    const Mat3& M = pose.quadric;
+    const Vec3 u = M * (X - pose.centre);
+    return M * detail::quadricMeanCurvatureSlope(trace(M), u, M * u);
+  }
+  return pose.rotation * meanCurvatureGradientBody(shape, toBody(pose, X));
+}
+
+// The shape function's world gradient and the mean curvature at a surface point, from one evaluation.
+struct SurfaceEval {
+  Vec3 gradient;
+  double curvature = 0.0;
+};
+inline SurfaceEval surfaceAt(const Shape& shape, const Pose& pose, const Vec3& X) {
+  SurfaceEval r;
+  if (usesQuadric(shape, pose)) {
+    const Vec3 y = X - pose.centre, u = pose.quadric * y;
+    r.gradient = (1.0 / std::sqrt(dot(y, u))) * u;
+    r.curvature = detail::quadricMeanCurvature(trace(pose.quadric), u, pose.quadric * u);
+    return r;
+  }
+  const FunctionEval e = evaluateGaugeBody(shape, toBody(pose, X), true);
+  r.gradient = pose.rotation * e.gradient;
+  r.curvature = levelSetMeanCurvature(e);
+  return r;
+}
+
+// ---------------------------------------------------------------- curvature radii
+// 1/K capped at capRadius: flat faces (K -> 0) and round-off would otherwise give unbounded Hertz stiffness.
+inline bool radiusIsCapped(double meanCurvature, double capRadius) { return !(meanCurvature * capRadius > 1.0); }
+inline double cappedRadius(double meanCurvature, double capRadius) {
+  return radiusIsCapped(meanCurvature, capRadius) ? capRadius : 1.0 / meanCurvature;
+}
+inline double effectiveRadius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
+
+}  // namespace sqmidway
+
+#endif  // SUPERQUADRIC_MIDWAY_SURFACE_H

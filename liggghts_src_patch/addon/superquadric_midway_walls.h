@@ -1,0 +1,137 @@
+// Exact contacts of one superquadric with a wall, for the midway kernels (header-only C++17, no LIGGGHTS
+// includes): a plane (closed form), the inside of a cylinder (drum wall), and the barycentric weights
+// with which a mesh face's velocity is interpolated. The deepest point is a support point, so the
+// overlap is exact; R* is the mean-curvature radius of the particle there, combined with the wall's.
+#ifndef SUPERQUADRIC_MIDWAY_WALLS_H
+#define SUPERQUADRIC_MIDWAY_WALLS_H
+
+#include "superquadric_midway_solver.h"
+#include "superquadric_midway_surface.h"
+
+#include <cmath>
+#include <limits>
+
+namespace sqmidway {
+
+struct WallContact {
+  ContactStatus status = ContactStatus::FAILED;
+  double overlap = 0.0;
+  Vec3 normal;          // unit, out of the particle into the wall: the force on the particle is -F * normal
+  Vec3 particlePoint;   // the particle's deepest point beyond the wall surface
+  Vec3 contactPoint;    // halfway between particlePoint and the wall surface along normal
+  double curvature = 0.0;  // particle mean curvature at particlePoint
+  double particleRadius = 0.0, effectiveRadius = 0.0;
+};
+
+namespace detail {
+
+inline WallContact wallContactAt(const Shape& shape, const Pose& pose, const Vec3& deepest, const Vec3& outward,
+                                 double overlap, double wallMeanCurvature, const SolverSettings& settings) {
+  WallContact r;
+  r.overlap = overlap;
+  r.normal = outward;
+  r.particlePoint = deepest;
+  r.contactPoint = deepest - (0.5 * overlap) * outward;
+  r.status = overlap > 0.0 ? ContactStatus::CONTACT : ContactStatus::NO_CONTACT;
+  const double capRadius = settings.curvatureCapFactor * shape.volumeEquivalentRadius;
+  r.curvature = meanCurvature(shape, pose, deepest);
+  r.particleRadius = cappedRadius(r.curvature, capRadius);
+  // Mean-curvature Hertz: 1/R* = K_particle + K_wall, K_wall < 0 for a concave wall.
+  r.effectiveRadius = cappedRadius(1.0 / r.particleRadius + wallMeanCurvature, capRadius);
+  if (!(std::isfinite(overlap) && isFinite(deepest) && std::isfinite(r.effectiveRadius))) r.status = ContactStatus::FAILED;
+  return r;
+}
+
+// Root of f on [lo, hi] with f(lo), f(hi) of opposite signs (Illinois variant of regula falsi).
+template <class Fn>
+double bracketedRoot(Fn f, double lo, double hi, double flo, double fhi, double tolerance) {
+  int side = 0;
+  double x = lo;
+  for (int k = 0; k < 200 && hi - lo > tolerance; ++k) {
+    x = (lo * fhi - hi * flo) / (fhi - flo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx > 0.0) == (fhi > 0.0)) {
+      hi = x; fhi = fx;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    } else {
+      lo = x; flo = fx;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    }
+  }
+  return x;
+}
+
+}  // namespace detail
+
+// Half-space wall {(X - planePoint) . planeNormal < 0}; planeNormal (unit) points into the particles'
+// side. The deepest point is the support point in -planeNormal: closed form, no iteration.
+inline WallContact contactWithPlane(const Shape& shape, const Pose& pose, const Vec3& planePoint, const Vec3& planeNormal,
+                                    const SolverSettings& settings) {
+  const Vec3 deepest = supportPoint(shape, pose, -planeNormal);
+  return detail::wallContactAt(shape, pose, deepest, -planeNormal, -dot(deepest - planePoint, planeNormal), 0.0, settings);
+}
+
+// Inside of a cylinder (drum) of radius R about the line axisPoint + s axisDirection (unit). The
+// particle point farthest from the axis maximises, over radial unit vectors u(theta),
+//     f(theta) = u . (c - axisPoint) + support_u = u . (X*(theta) - axisPoint),
+// X*(theta) the support point in u; overlap = max f - R, normal = u. By the envelope theorem
+// f'(theta) = u'(theta) . (X*(theta) - axisPoint), whose root is found in a bracket around the best
+// of 16 samples. The wall's mean curvature is -1/(2R) (principal curvatures 1/R and 0, concave).
+inline WallContact contactInsideCylinder(const Shape& shape, const Pose& pose, const Vec3& axisPoint,
+                                         const Vec3& axisDirection, double radius, const SolverSettings& settings,
+                                         Diagnostics& diag) {
+  const Vec3& e = axisDirection;
+  const Vec3 helper = std::fabs(e.x) < 0.9 ? Vec3{1.0, 0.0, 0.0} : Vec3{0.0, 1.0, 0.0};
+  const Vec3 e1 = (1.0 / norm(cross(e, helper))) * cross(e, helper);
+  const Vec3 e2 = cross(e, e1);
+  auto radial = [&](double th) { return std::cos(th) * e1 + std::sin(th) * e2; };
+  auto tangential = [&](double th) { return -std::sin(th) * e1 + std::cos(th) * e2; };
+  auto supportAt = [&](double th) { return supportPoint(shape, pose, radial(th)); };
+  auto reach = [&](double th) { return dot(radial(th), supportAt(th) - axisPoint); };
+  auto reachSlope = [&](double th) { return dot(tangential(th), supportAt(th) - axisPoint); };
+
+  const Vec3 offset = pose.centre - axisPoint;
+  double best = std::atan2(dot(offset, e2), dot(offset, e1));
+  double window = 3.14159265358979323846;  // half-width of the sampled interval
+  const int samples = 16;
+  for (int refinement = 0; refinement < 4; ++refinement) {
+    const double spacing = 2.0 * window / samples;
+    double bestReach = -std::numeric_limits<double>::infinity(), centre = best;
+    for (int k = 0; k < samples; ++k) {
+      const double th = centre - window + k * spacing;
+      const double f = reach(th);
+      if (f > bestReach) { bestReach = f; best = th; }
+    }
+    const double lo = best - spacing, hi = best + spacing;
+    const double slopeLo = reachSlope(lo), slopeHi = reachSlope(hi);
+    if (slopeLo >= 0.0 && slopeHi <= 0.0) {
+      best = detail::bracketedRoot(reachSlope, lo, hi, slopeLo, slopeHi, 1e-15);
+      break;
+    }
+    ++diag.wallFallbacks;  // two maxima in one sample interval: sample that interval finer
+    window = spacing;
+  }
+  const Vec3 u = radial(best);
+  const Vec3 deepest = supportAt(best);
+  return detail::wallContactAt(shape, pose, deepest, u, dot(u, deepest - axisPoint) - radius, -0.5 / radius, settings);
+}
+
+// Barycentric weights (w0, w1, w2), summing to 1, of the orthogonal projection of p onto the plane of the
+// triangle (a, b, c). Outside the triangle some weights are negative; a field linear over the plane, such
+// as the velocity of a rigidly moving triangle, is interpolated exactly either way. NaN for a degenerate triangle.
+inline Vec3 barycentricWeights(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a, d = p - a;
+  const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), dp1 = dot(d, e1), dp2 = dot(d, e2);
+  const double det = d11 * d22 - d12 * d12;
+  if (!(det > 1e-14 * d11 * d22)) return Vec3{std::nan(""), std::nan(""), std::nan("")};
+  const double w1 = (d22 * dp1 - d12 * dp2) / det, w2 = (d11 * dp2 - d12 * dp1) / det;
+  return Vec3{1.0 - w1 - w2, w1, w2};
+}
+
+}  // namespace sqmidway
+
+#endif  // SUPERQUADRIC_MIDWAY_WALLS_H

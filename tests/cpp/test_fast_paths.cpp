@@ -1,0 +1,209 @@
+// Each fast path of the kernels against the path it replaces: the ellipsoid's world-frame quadric against
+// the body-frame formulas, and the pre-screens (support functions, the last separating axis first,
+// touching pairs skipping the screens) against the plain solve.
+#include "test_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+
+using namespace sqtest;
+
+namespace {
+
+Shape withPath(Shape s, ShapePath p) {
+  s.path = p;
+  return s;
+}
+
+double maxAbs(const Mat3& A) {
+  double m = 0.0;
+  for (const auto& row : A.m)
+    for (double v : row) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+Pose randomPose(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return poseFromAxisAngle({spread * u(rng), spread * u(rng), spread * u(rng)}, {u(rng), u(rng), u(rng)}, 3.0 * u(rng));
+}
+
+Vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  const Vec3 v{g(rng), g(rng), g(rng)};
+  return (1.0 / norm(v)) * v;
+}
+
+}  // namespace
+
+TEST(QuadricPath, ShapeFunctionAndSurfaceGeometryEqualTheBodyFrameFormulas) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> axis(0.05, 2.0), u(-1.5, 1.5);
+  for (int k = 0; k < 300; ++k) {
+    const Shape s = makeShape(axis(rng), axis(rng), axis(rng), 2, 2);
+    const Pose body = randomPose(rng, 1.0), world = withQuadric(s, body);
+    ASSERT_TRUE(usesQuadric(s, world));
+    ASSERT_FALSE(usesQuadric(s, body));
+    const double size = std::max({s.a, s.b, s.c});
+    const Vec3 X = body.centre + size * Vec3{u(rng), u(rng), u(rng)};
+    const FunctionEval slow = evaluateShapeFunction(s, body, X, true), fast = evaluateShapeFunction(s, world, X, true);
+    EXPECT_NEAR(fast.value, slow.value, 1e-14 * (1.0 + std::fabs(slow.value)));
+    EXPECT_NEAR(norm(fast.gradient - slow.gradient), 0.0, 1e-14 * norm(slow.gradient));
+    Mat3 dH;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) dH.m[r][c] = fast.hessian.m[r][c] - slow.hessian.m[r][c];
+    // (M - g g^T) / H cancels where the gradient is large: round-off relative to |M| / H
+    EXPECT_LE(maxAbs(dH), 1e-14 * maxAbs(world.quadric) / (1.0 + slow.value));
+
+    const Vec3 n = randomUnit(rng);
+    const Vec3 supportSlow = supportPoint(s, body, n), supportFast = supportPoint(s, world, n);
+    EXPECT_NEAR(norm(supportFast - supportSlow), 0.0, 1e-14 * size);
+    EXPECT_NEAR(supportFunction(s, world, n), supportFunction(s, body, n), 1e-14 * size);
+    // on the surface: curvature, its gradient, and the ray distance from inside
+    const double K = meanCurvature(s, body, supportSlow);
+    EXPECT_NEAR(meanCurvature(s, world, supportSlow), K, 1e-12 * K);
+    const Vec3 dK = meanCurvatureGradient(s, body, supportSlow);
+    EXPECT_NEAR(norm(meanCurvatureGradient(s, world, supportSlow) - dK), 0.0, 1e-12 * norm(dK) + 1e-14 * K / size);
+    const SurfaceEval surface = surfaceAt(s, world, supportSlow);
+    EXPECT_NEAR(surface.curvature, K, 1e-12 * K);
+    EXPECT_NEAR(norm(surface.gradient - evaluateShapeFunction(s, body, supportSlow, false).gradient), 0.0,
+                1e-13 * norm(surface.gradient));
+    const Vec3 inside = body.centre + 0.3 * (supportSlow - body.centre);
+    const double slowDistance = distanceToSurface(s, body, inside, n, size);
+    EXPECT_NEAR(distanceToSurface(s, world, inside, n, size), slowDistance, 1e-13 * size);
+  }
+}
+
+TEST(QuadricPath, EllipsoidContactsEqualTheGeneralPath) {
+  // The ellipsoid's solve (world quadric, closed-form distances and curvatures) against the nested-norm
+  // GENERAL path of the same shapes: same contact, overlap and R* to solver precision.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> aspect(0.2, 4.0), overlap(-0.02, 0.05);
+  int contacts = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Shape si = makeShape(0.5, 0.5 * aspect(rng), 0.5 * aspect(rng), 2, 2);
+    const Shape sj = makeShape(0.4, 0.4, 0.4 * aspect(rng), 2, 2);
+    const Pose pi = randomPose(rng, 0.5);
+    Pose pj = randomPose(rng, 0.0);
+    const Vec3 d = randomUnit(rng);
+    pj.centre = supportPoint(si, pi, d) - (supportPoint(sj, pj, -d) - pj.centre) - overlap(rng) * d;
+    const PairContact fast = solve(si, pi, sj, pj);
+    const PairContact slow = solve(withPath(si, ShapePath::GENERAL), pi, withPath(sj, ShapePath::GENERAL), pj);
+    ASSERT_EQ(fast.status, slow.status) << "pair " << k;
+    if (fast.status != ContactStatus::CONTACT) continue;
+    ++contacts;
+    EXPECT_NEAR(fast.overlap, slow.overlap, 1e-10 * 0.5) << "pair " << k;
+    EXPECT_NEAR(norm(fast.normal - slow.normal), 0.0, 1e-9) << "pair " << k;
+    EXPECT_NEAR(fast.effectiveRadius, slow.effectiveRadius, 1e-9 * slow.effectiveRadius) << "pair " << k;
+  }
+  EXPECT_GT(contacts, 150);
+}
+
+TEST(PreScreen, LastSeparatingAxisFirstGivesTheSameVerdict) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> axis(0.1, 1.5);
+  std::uniform_int_distribution<int> hint(-1, 14);
+  int separated = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Shape si = makeShape(axis(rng), axis(rng), axis(rng), 4, 3), sj = makeShape(axis(rng), axis(rng), axis(rng), 2, 5);
+    const Pose pi = randomPose(rng, 1.5), pj = randomPose(rng, 1.5);
+    const bool overlap = boundingBoxesOverlap(si, pi, sj, pj);
+    const int axisFound = boundingBoxSeparatingAxis(si, pi, sj, pj, hint(rng));
+    EXPECT_EQ(axisFound < 0, overlap) << "pair " << k;
+    if (axisFound >= 0) {  // the axis it names does separate: asked first, it answers at once
+      ++separated;
+      EXPECT_EQ(boundingBoxSeparatingAxis(si, pi, sj, pj, axisFound), axisFound);
+    }
+  }
+  EXPECT_GT(separated, 200);
+  EXPECT_LT(separated, 1800);
+}
+
+TEST(PreScreen, NeverRejectsAPairInContactAndAgreesWithThePlainSolve) {
+  // A pair followed over small steps through approach, contact and separation, solved as the add-on
+  // does (warm start carried over, pre-screens on) and with the pre-screens forced off (a warm start
+  // marked touching skips them). Every step must agree on contact or not, and on the overlap.
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> aspect(0.25, 4.0), u(-1.0, 1.0);
+  int rejected = 0, contacts = 0;
+  for (int k = 0; k < 60; ++k) {
+    const bool blocky = k % 3 == 2;
+    const Shape si = makeShape(0.5, 0.5, 0.5 * aspect(rng), blocky ? 4 : 2, blocky ? 3 : 2);
+    const Shape sj = makeShape(0.5, 0.5 * aspect(rng), 0.5, 2, 2);
+    const Pose pi = randomPose(rng, 0.0);
+    Pose pj = randomPose(rng, 0.0);
+    const Vec3 d = randomUnit(rng);
+    const Vec3 touch = supportPoint(si, pi, d) - (supportPoint(sj, pj, -d) - pj.centre);
+    const Vec3 spin = randomUnit(rng);
+    MidwayPoint carried;
+    bool haveCarried = false;
+    for (int step = 0; step <= 80; ++step) {
+      const double s = 0.15 - 0.2 * std::sin(3.14159265358979 * step / 80.0);  // out, in to 5 %, out again
+      Pose q = poseFromAxisAngle({0, 0, 0}, spin, 0.004 * step);
+      q.rotation = q.rotation * pj.rotation;
+      q.centre = touch + s * d;
+      Diagnostics diag;
+      const PairContact screened = solve(si, pi, sj, q, &diag, haveCarried ? &carried : nullptr);
+      rejected += static_cast<int>(diag.prescreened);
+      MidwayPoint forceSolve;
+      const PairContact cold = solve(si, pi, sj, q);
+      if (isUsable(cold.midway)) {
+        forceSolve = cold.midway;
+        forceSolve.touching = true;
+      }
+      const PairContact plain = isUsable(cold.midway) ? solve(si, pi, sj, q, nullptr, &forceSolve) : cold;
+      ASSERT_EQ(screened.status, plain.status) << "pair " << k << " step " << step;
+      if (plain.status == ContactStatus::CONTACT) {
+        ++contacts;
+        EXPECT_NEAR(screened.overlap, plain.overlap, 1e-11) << "pair " << k << " step " << step;
+      }
+      carried = screened.midway;
+      haveCarried = true;
+    }
+  }
+  EXPECT_GT(rejected, 500);
+  EXPECT_GT(contacts, 500);
+}
+
+TEST(WarmStart, ExtrapolationFromTheLastStepSavesIterationsAndChangesNoResult) {
+  // A persistent contact of two ellipsoids, and of two blocky particles, under a smooth relative motion
+  // (translation and rotation per step of a fast DEM flow): the warm start moved on by its last change
+  // against the same warm start without it.
+  std::mt19937 rng(15);
+  int extrapolatedIterations = 0, plainIterations = 0;
+  for (int k = 0; k < 20; ++k) {
+    const bool blocky = k % 2 == 1;
+    const Shape si = makeShape(0.5, 0.5, 1.2, blocky ? 4 : 2, blocky ? 3 : 2), sj = makeShape(0.6, 0.4, 0.4, 2, 2);
+    const Pose pi = randomPose(rng, 0.0);
+    const Pose start = randomPose(rng, 0.0);
+    const Vec3 d = randomUnit(rng), spin = randomUnit(rng), drift = randomUnit(rng);
+    const Vec3 touch = supportPoint(si, pi, d) - (supportPoint(sj, start, -d) - start.centre) - 0.01 * d;
+    MidwayPoint extrapolated, plain;
+    for (int step = 0; step < 40; ++step) {
+      Pose q = poseFromAxisAngle({0, 0, 0}, spin, 2e-3 * step);
+      q.rotation = q.rotation * start.rotation;
+      q.centre = touch + (2e-4 * step) * drift;
+      const bool first = step == 0;
+      Diagnostics withChange, without;
+      const PairContact a = solve(si, pi, sj, q, &withChange, first ? nullptr : &extrapolated);
+      const PairContact b = solve(si, pi, sj, q, &without, first ? nullptr : &plain);
+      ASSERT_EQ(a.status, ContactStatus::CONTACT);
+      ASSERT_EQ(b.status, ContactStatus::CONTACT);
+      EXPECT_NEAR(a.overlap, b.overlap, 1e-12) << "pair " << k << " step " << step;
+      EXPECT_NEAR(norm(a.normal - b.normal), 0.0, 1e-10) << "pair " << k << " step " << step;
+      if (!first) {
+        extrapolatedIterations += a.iterations;
+        plainIterations += b.iterations;
+      }
+      extrapolated = a.midway;
+      plain = b.midway;
+      plain.offsetChange = Vec3{};
+      plain.muChange = 0.0;
+    }
+  }
+  EXPECT_LT(extrapolatedIterations, 0.8 * plainIterations);
+  RecordProperty("newton_iterations", std::to_string(extrapolatedIterations) + " extrapolated, " +
+                                          std::to_string(plainIterations) + " plain, over 780 warm solves");
+}
