@@ -6,55 +6,63 @@
 #include <algorithm>
 #include <cmath>
 
+// Small vector operations are forced inline: in the large translation unit that instantiates LIGGGHTS's
+// contact models, GCC otherwise calls them out of line (measured: 7 % of a drum's loop in norm and operator*).
+#if defined(__GNUC__)
+#define SQMIDWAY_INLINE inline __attribute__((always_inline))
+#else
+#define SQMIDWAY_INLINE inline
+#endif
+
 namespace sqmidway {
 
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
-  double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
-  double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
+  SQMIDWAY_INLINE double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
+  SQMIDWAY_INLINE double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
 };
-inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-inline Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
+SQMIDWAY_INLINE Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+SQMIDWAY_INLINE Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+SQMIDWAY_INLINE Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+SQMIDWAY_INLINE Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+SQMIDWAY_INLINE double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+SQMIDWAY_INLINE Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-inline bool isFinite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+SQMIDWAY_INLINE double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+SQMIDWAY_INLINE bool isFinite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
 struct Mat3 {
   double m[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
 };
-inline Vec3 operator*(const Mat3& A, const Vec3& v) {
+SQMIDWAY_INLINE Vec3 operator*(const Mat3& A, const Vec3& v) {
   Vec3 r;
   for (int k = 0; k < 3; ++k) r[k] = A.m[k][0] * v.x + A.m[k][1] * v.y + A.m[k][2] * v.z;
   return r;
 }
-inline Vec3 transposeTimes(const Mat3& A, const Vec3& v) {
+SQMIDWAY_INLINE Vec3 transposeTimes(const Mat3& A, const Vec3& v) {
   Vec3 r;
   for (int k = 0; k < 3; ++k) r[k] = A.m[0][k] * v.x + A.m[1][k] * v.y + A.m[2][k] * v.z;
   return r;
 }
-inline double trace(const Mat3& A) { return A.m[0][0] + A.m[1][1] + A.m[2][2]; }
-inline Mat3 operator*(const Mat3& A, const Mat3& B) {
+SQMIDWAY_INLINE double trace(const Mat3& A) { return A.m[0][0] + A.m[1][1] + A.m[2][2]; }
+SQMIDWAY_INLINE Mat3 operator*(const Mat3& A, const Mat3& B) {
   Mat3 C;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) C.m[i][j] += A.m[i][k] * B.m[k][j];
   return C;
 }
-inline Mat3 transpose(const Mat3& A) {
+SQMIDWAY_INLINE Mat3 transpose(const Mat3& A) {
   Mat3 T;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) T.m[i][j] = A.m[j][i];
   return T;
 }
 // R S R^T: a body-frame tensor seen in the world frame.
-inline Mat3 rotateTensor(const Mat3& R, const Mat3& S) { return R * S * transpose(R); }
+SQMIDWAY_INLINE Mat3 rotateTensor(const Mat3& R, const Mat3& S) { return R * S * transpose(R); }
 // A symmetric S written as R diag(d) R^T: a body-frame diagonal tensor seen in the world frame.
-inline Mat3 rotateDiagonal(const Mat3& R, const Vec3& d) {
+SQMIDWAY_INLINE Mat3 rotateDiagonal(const Mat3& R, const Vec3& d) {
   Mat3 S;
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j)
@@ -62,7 +70,7 @@ inline Mat3 rotateDiagonal(const Mat3& R, const Vec3& d) {
   return S;
 }
 // v^T S v for a symmetric S.
-inline double quadraticForm(const Mat3& S, const Vec3& v) { return dot(v, S * v); }
+SQMIDWAY_INLINE double quadraticForm(const Mat3& S, const Vec3& v) { return dot(v, S * v); }
 
 // Solves S x = b for a symmetric 3x3 S by its adjugate; false if S is singular to round-off relative
 // to its largest entry.

@@ -7,7 +7,8 @@
 #ifndef SUPERQUADRIC_MIDWAY_FRICTION_H
 #define SUPERQUADRIC_MIDWAY_FRICTION_H
 
-#include "superquadric_midway_shape.h"
+#include "superquadric_midway_algebra.h"
+#include "superquadric_midway_hertz.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,7 @@ namespace sqmidway {
 // the Mindlin tangent stiffness 8 G* a has fallen to zero under the load 4/3 E* a delta_n. For equal
 // materials it is the paper's (2 - nu) / (2 (1 - nu)).
 inline double mindlinSlipFactor(double E1, double nu1, double E2, double nu2) {
-  const double invEstar = (1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2;
+  const double invEstar = 1.0 / effectiveYoungsModulus(E1, nu1, E2, nu2);
   const double invGstar = 2.0 * (2.0 - nu1) * (1.0 + nu1) / E1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / E2;
   return invGstar / (4.0 * invEstar);
 }

@@ -71,6 +71,11 @@ class ParticleCache {
     return e.pose;
   }
 
+  // Shape and pose of particle k as the last shape(k, ...) and pose(k, ...) left them, unchecked: for a
+  // pass that has called both for every particle it touches, with nothing moved since.
+  const Shape& preparedShape(int k) const { return entries_[static_cast<std::size_t>(k)].shape; }
+  const Pose& preparedPose(int k) const { return entries_[static_cast<std::size_t>(k)].pose; }
+
   // Adds one solve of particle k in step `step`; the counts restart with each new step.
   void record(int k, std::int64_t step, int iterations, int fallbacks, bool failed) {
     reserve(k + 1);

@@ -136,18 +136,25 @@ inline PNorm2 pNorm2(double u, double v, double p, bool withHessian) {
   PNorm2 r;
   const double au = std::fabs(u), av = std::fabs(v);
   const double m = std::max(au, av);
-  double ru = 1.0, rv = 0.0;  // |u|/N, |v|/N
+  double ru = 1.0, rv = 0.0;          // |u|/N, |v|/N
+  double shareU = 1.0, shareV = 0.0;  // (|u|/N)^p, (|v|/N)^p, summing to 1: two powers per call in all
   if (m > 0.0) {
-    r.value = m * std::pow(std::pow(au / m, p) + std::pow(av / m, p), 1.0 / p);
+    const bool uLarger = au >= av;
+    const double ratio = std::pow((uLarger ? av : au) / m, p), sum = 1.0 + ratio;
+    r.value = m * std::pow(sum, 1.0 / p);
     ru = au / r.value;
     rv = av / r.value;
+    shareU = (uLarger ? 1.0 : ratio) / sum;
+    shareV = (uLarger ? ratio : 1.0) / sum;
   }
   const double su = u < 0.0 ? -1.0 : 1.0, sv = v < 0.0 ? -1.0 : 1.0;
   if (!withHessian) {  // also serves dual exponents p < 2, where |u/N|^(p-2) is unbounded
-    r.du = su * std::pow(ru, p - 1.0);
-    r.dv = sv * std::pow(rv, p - 1.0);
+    r.du = ru > 0.0 ? su * shareU / ru : 0.0;  // |u/N|^(p-1)
+    r.dv = rv > 0.0 ? sv * shareV / rv : 0.0;
   } else {
-    const double ruPow = std::pow(ru, p - 2.0), rvPow = std::pow(rv, p - 2.0);
+    // |u/N|^(p-2), which is 1 at u = 0 only for p = 2
+    const double ruPow = ru > 0.0 ? shareU / (ru * ru) : (p == 2.0 ? 1.0 : 0.0);
+    const double rvPow = rv > 0.0 ? shareV / (rv * rv) : (p == 2.0 ? 1.0 : 0.0);
     r.du = su * ruPow * ru;
     r.dv = sv * rvPow * rv;
     r.scaledHuu = (p - 1.0) * ruPow * rvPow * rv * rv;

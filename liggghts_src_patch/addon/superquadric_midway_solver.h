@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -119,9 +120,10 @@ struct MidwayIterate {
 class MidwaySystem {
  public:
   MidwaySystem(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj)
-      : si_(si), pi_(withQuadric(si, pi)), sj_(sj), pj_(withQuadric(sj, pj)),
+      : si_(si), sj_(sj), pi_(withQuadricIfMissing(si, pi, ownI_)), pj_(withQuadricIfMissing(sj, pj, ownJ_)),
         length_(0.5 * (si.volumeEquivalentRadius + sj.volumeEquivalentRadius)),
         bothQuadrics_(usesQuadric(si_, pi_) && usesQuadric(sj_, pj_)) {}
+  MidwaySystem(const MidwaySystem&) = delete;  // pi_ and pj_ may refer to its own copies
 
   double length() const { return length_; }
   const Shape& shapeI() const { return si_; }
@@ -223,10 +225,17 @@ class MidwaySystem {
   }
 
  private:
+  // The caller's pose if it has its quadric (or needs none), else a copy with it.
+  static const Pose& withQuadricIfMissing(const Shape& s, const Pose& p, std::optional<Pose>& own) {
+    if (s.path == ShapePath::GENERAL || p.hasQuadric) return p;
+    own = withQuadric(s, p);
+    return *own;
+  }
   const Shape& si_;
-  const Pose pi_;
   const Shape& sj_;
-  const Pose pj_;
+  std::optional<Pose> ownI_, ownJ_;  // constructed only when a copy is needed
+  const Pose& pi_;
+  const Pose& pj_;
   double length_;
   bool bothQuadrics_;
   mutable Vec3 centreLine_;
@@ -465,22 +474,99 @@ inline bool boundingBoxesOverlap(const Shape& si, const Pose& pi, const Shape& s
   return boundingBoxSeparatingAxis(si, pi, sj, pj) < 0;
 }
 
-// True if the plane normal to the unit n (pointing from i towards j) separates the particles:
-// h_i(n) + h_j(-n) < n . (c_j - c_i), with a round-off margin so that touching pairs are never rejected.
+// True if a plane normal to n (pointing from i towards j, any length: the test is homogeneous in n)
+// separates the particles: h_i(n) + h_j(-n) < n . (c_j - c_i), with a round-off margin so that touching
+// pairs are never rejected.
 inline bool separatedAlong(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const Vec3& n) {
   const double hi = supportFunction(si, pi, n), hj = supportFunction(sj, pj, -n);
   return hi + hj + 1e-12 * (hi + hj) < dot(n, pj.centre - pi.centre);
 }
 
+// The pre-screens of solvePairContact. Unless the pair touched at the warm start: for two ellipsoids
+// (cheap support functions) the plane of the warm start's normal, then the plane normal to the centre
+// line; then for every shape the bounding boxes, the last separating axis first. Returns -2 if the pair
+// may touch (solve it), -1 if a support plane separates it, else the separating box axis (0-14).
+inline int prescreenPair(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const MidwayPoint* warmStart) {
+  const bool warm = warmStart != nullptr && isUsable(*warmStart);
+  if (warm && warmStart->touching) return -2;
+  if (si.path != ShapePath::GENERAL && sj.path != ShapePath::GENERAL) {
+    if (warm) {
+      const Vec3 g = evaluateShapeFunction(si, pi, pi.centre + warmStart->offsetFromCentreI, false).gradient;
+      if (isFinite(g) && norm(g) > 0.0 && separatedAlong(si, pi, sj, pj, g)) return -1;
+    }
+    const Vec3 d = pj.centre - pi.centre;
+    if (norm(d) > 0.0 && separatedAlong(si, pi, sj, pj, d)) return -1;
+  }
+  const int axis = boundingBoxSeparatingAxis(si, pi, sj, pj, warmStart ? warmStart->separatingAxis : -1);
+  return axis >= 0 ? axis : -2;
+}
+
+// The result of a pair that prescreenPair separated (verdict >= -1): NO_CONTACT, the warm start's
+// midway point kept (without extrapolation) for the next step.
+inline PairContact prescreenedContact(const MidwayPoint* warmStart, int verdict) {
+  PairContact r;
+  r.status = ContactStatus::NO_CONTACT;
+  if (warmStart != nullptr && isUsable(*warmStart)) r.midway = *warmStart;
+  else r.midway.mu = 0.0;  // no warm start: the pair may be far apart
+  r.midway.offsetChange = Vec3{};
+  r.midway.muChange = 0.0;
+  r.midway.touching = false;
+  r.midway.separatingAxis = verdict;
+  return r;
+}
+
 // ---------------------------------------------------------------- pair contact
-// Two spheres: closed form. Otherwise, unless the pair touched at the warm start, the pre-screens:
-// for ellipsoids (cheap support functions) the plane of the warm start's normal and the plane normal
-// to the centre line, then for every shape the bounding boxes, the last separating axis first. Then
-// the midway point (eqs. 2-3) by line-searched Newton from the warm start (if given and usable; moved on
-// by its change over the last step) or the
-// refined centre-line point; on failure line-searched Newton from the centre-line point, then bisection
-// on the gauge weight. In contact iff G_i(X0) < 0 and G_j(X0) < 0. FAILED (counted) if all of it fails
-// or centres coincide. A pre-screened result keeps the warm start's midway point for the next step.
+// The midway point (eqs. 2-3) of a pair that may touch: line-searched Newton from the warm start (if
+// given and usable; moved on by its change over the last step) or the refined centre-line point; on
+// failure line-searched Newton from the centre-line point, then bisection on the gauge weight. In
+// contact iff G_i(X0) < 0 and G_j(X0) < 0. FAILED (counted) if all of it fails or centres coincide.
+inline PairContact solveMidwayContact(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj,
+                                      const MidwayPoint* warmStart, const SolverSettings& settings, Diagnostics& diag) {
+  const detail::MidwaySystem sys(si, pi, sj, pj);
+  const Pose& qi = sys.poseI();
+  const bool warm = warmStart != nullptr && isUsable(*warmStart);
+  ++(warm ? diag.warmSolves : diag.coldSolves);
+  int iterations = 0, fallbacks = 0;
+  PairContact result;  // FAILED unless a stage converges
+  detail::MidwayIterate it;
+  bool converged = false;
+  if (warm) {
+    const double mu = warmStart->mu + warmStart->muChange;
+    it = sys.evaluate(qi.centre + warmStart->offsetFromCentreI + warmStart->offsetChange,
+                      mu > 0.5 * warmStart->mu ? mu : warmStart->mu);
+    converged = it.finite && detail::runNewton(sys, it, it.scale(), settings.maxNewtonIterations, true, settings, iterations);
+  } else if (sys.hasCentreLinePoint()) {
+    const Vec3 X = sys.refinedColdStart(settings.coldStartRefinements);
+    it = sys.evaluate(X, sys.balancingMu(X));
+    converged = it.finite && detail::runNewton(sys, it, sys.centreLineScale(), settings.maxNewtonIterations, true,
+                                               settings, iterations);
+  }
+  if (!converged && sys.hasCentreLinePoint()) {
+    ++fallbacks;
+    it = sys.evaluate(sys.centreLinePoint(), sys.balancingMu(sys.centreLinePoint()));
+    converged = it.finite && detail::runNewton(sys, it, sys.centreLineScale(), settings.maxDampedIterations, true,
+                                               settings, iterations);
+    if (!converged) {
+      ++fallbacks;
+      converged = detail::bisectWeightedGauges(sys, settings, it, iterations);
+    }
+  }
+  if (converged) result = detail::pairContactAt(sys, it, settings);
+
+  (warm ? diag.warmIterations : diag.coldIterations) += static_cast<std::uint64_t>(iterations);
+  diag.dampedFallbacks += fallbacks > 0;
+  diag.robustFallbacks += fallbacks > 1;
+  result.iterations = iterations;
+  result.fallbacks = fallbacks;
+  if (result.status == ContactStatus::FAILED) ++diag.failures;
+  if (warm && fallbacks == 0 && isUsable(result.midway)) {
+    result.midway.offsetChange = result.midway.offsetFromCentreI - warmStart->offsetFromCentreI;
+    result.midway.muChange = result.midway.mu - warmStart->mu;
+  }
+  return result;
+}
+
+// Two spheres: closed form. Otherwise prescreenPair, then solveMidwayContact.
 inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj,
                                     const MidwayPoint* warmStart, const SolverSettings& settings, Diagnostics& diag) {
   if (si.path == ShapePath::SPHERE && sj.path == ShapePath::SPHERE) {
@@ -489,76 +575,12 @@ inline PairContact solvePairContact(const Shape& si, const Pose& pi, const Shape
     if (r.status == ContactStatus::FAILED) ++diag.failures;
     return r;
   }
-  const detail::MidwaySystem sys(si, pi, sj, pj);
-  const Pose &qi = sys.poseI(), &qj = sys.poseJ();
-  const bool warm = warmStart != nullptr && isUsable(*warmStart);
-  if (!(warm && warmStart->touching)) {
-    auto prescreened = [&](int separatingAxis) {
-      ++diag.prescreened;
-      PairContact r;
-      r.status = ContactStatus::NO_CONTACT;
-      if (warm) r.midway = *warmStart;
-      else r.midway.mu = 0.0;  // no warm start: the pair may be far apart
-      r.midway.offsetChange = Vec3{};
-      r.midway.muChange = 0.0;
-      r.midway.touching = false;
-      r.midway.separatingAxis = separatingAxis;
-      return r;
-    };
-    if (usesQuadric(si, qi) && usesQuadric(sj, qj)) {
-      if (warm) {
-        const Vec3 g = sys.evalI(qi.centre + warmStart->offsetFromCentreI, false).gradient;
-        if (norm(g) > 0.0 && separatedAlong(si, qi, sj, qj, (1.0 / norm(g)) * g)) return prescreened(-1);
-      }
-      const Vec3 d = qj.centre - qi.centre;
-      if (norm(d) > 0.0 && separatedAlong(si, qi, sj, qj, (1.0 / norm(d)) * d)) return prescreened(-1);
-    }
-    const int axis = boundingBoxSeparatingAxis(si, qi, sj, qj, warmStart ? warmStart->separatingAxis : -1);
-    if (axis >= 0) return prescreened(axis);
+  const int verdict = prescreenPair(si, pi, sj, pj, warmStart);
+  if (verdict >= -1) {
+    ++diag.prescreened;
+    return prescreenedContact(warmStart, verdict);
   }
-  ++(warm ? diag.warmSolves : diag.coldSolves);
-  int iterations = 0, fallbacks = 0;
-  auto finish = [&](PairContact r) {
-    (warm ? diag.warmIterations : diag.coldIterations) += static_cast<std::uint64_t>(iterations);
-    diag.dampedFallbacks += fallbacks > 0;
-    diag.robustFallbacks += fallbacks > 1;
-    r.iterations = iterations;
-    r.fallbacks = fallbacks;
-    if (r.status == ContactStatus::FAILED) ++diag.failures;
-    if (warm && fallbacks == 0 && isUsable(r.midway)) {
-      r.midway.offsetChange = r.midway.offsetFromCentreI - warmStart->offsetFromCentreI;
-      r.midway.muChange = r.midway.mu - warmStart->mu;
-    }
-    return r;
-  };
-
-  detail::MidwayIterate it;
-  double startScale;
-  if (warm) {
-    const double mu = warmStart->mu + warmStart->muChange;
-    it = sys.evaluate(qi.centre + warmStart->offsetFromCentreI + warmStart->offsetChange,
-                      mu > 0.5 * warmStart->mu ? mu : warmStart->mu);
-    startScale = it.scale();
-  } else {
-    if (!sys.hasCentreLinePoint()) return finish(PairContact{});
-    const Vec3 X = sys.refinedColdStart(settings.coldStartRefinements);
-    it = sys.evaluate(X, sys.balancingMu(X));
-    startScale = sys.centreLineScale();
-  }
-  bool converged = it.finite && detail::runNewton(sys, it, startScale, settings.maxNewtonIterations, true, settings, iterations);
-  if (!converged) {
-    ++fallbacks;
-    if (!sys.hasCentreLinePoint()) return finish(PairContact{});
-    it = sys.evaluate(sys.centreLinePoint(), sys.balancingMu(sys.centreLinePoint()));
-    converged = it.finite && detail::runNewton(sys, it, sys.centreLineScale(), settings.maxDampedIterations, true,
-                                               settings, iterations);
-  }
-  if (!converged) {
-    ++fallbacks;
-    converged = detail::bisectWeightedGauges(sys, settings, it, iterations);
-  }
-  if (!converged) return finish(PairContact{});
-  return finish(detail::pairContactAt(sys, it, settings));
+  return solveMidwayContact(si, pi, sj, pj, warmStart, settings, diag);
 }
 
 }  // namespace sqmidway

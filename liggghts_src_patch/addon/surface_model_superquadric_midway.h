@@ -87,6 +87,8 @@ namespace ContactModels
   {
     // The warm-start history: a state, the midway point (offset x/y/z, mu) and the last separating box axis + 1.
     enum { WARM_STATE = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU, WARM_AXIS, WARM_DX, WARM_DY, WARM_DZ, WARM_DMU };
+    // NONE: a new pair or a failed solve; APART: not touching, the other models' history cleared (a
+    // midway point if WARM_MU > 0); TOUCHING: in contact at the stored midway point.
     enum { STATE_NONE = 0, STATE_APART = 1, STATE_TOUCHING = 2 };
     enum { GRADIENT_VALUES = 10 };
     int warm_offset;
@@ -97,6 +99,7 @@ namespace ContactModels
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
     bool warned_failure;
+    bool inPass;  // between beginPass and endPass of the pair loop: every particle's shape and pose are prepared
     sqmidway::ParticleCache own_cache;  // used with stock atom_style superquadric
     sqmidway::ParticleCache * cache;    // atom_style superquadric/midway's, or own_cache
 
@@ -107,8 +110,11 @@ namespace ContactModels
       if (!bad.empty()) error->one(FLERR, ("surface superquadric/midway: " + bad).c_str());
       return shape;
     }
-    // After shapeOf(k) in the same step (the pose carries the shape's world quadric).
-    const sqmidway::Pose & poseOf(int k) { return cache->pose(k, atom->x[k], atom->quaternion[k], shapeOf(k)); }
+    // The pose carries the world quadric of shape, which is shapeOf(k).
+    const sqmidway::Pose & poseOf(int k, const sqmidway::Shape & shape)
+    {
+      return cache->pose(k, atom->x[k], atom->quaternion[k], shape);
+    }
     void recordSolve(int k, int iterations, int fallbacks, bool failed)
     {
       cache->record(k, update->ntimestep, iterations, fallbacks, failed);
@@ -127,7 +133,7 @@ namespace ContactModels
 
   public:
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
-        SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), warned_failure(false), cache(&own_cache),
+        SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), warned_failure(false), inPass(false), cache(&own_cache),
         curvatureCapFactor(10.0), energyConsistent(true)
     {
       if (!atom->superquadric_flag)
@@ -193,14 +199,16 @@ namespace ContactModels
       double * const hist = sidata.contact_history;
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
-      cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
-      const sqmidway::Shape & shapeA = shapeOf(a), & shapeB = shapeOf(b);
-      const sqmidway::Pose & poseA = poseOf(a), & poseB = poseOf(b);
+      if (!inPass) cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
+      const sqmidway::Shape & shapeA = inPass ? cache->preparedShape(a) : shapeOf(a);
+      const sqmidway::Shape & shapeB = inPass ? cache->preparedShape(b) : shapeOf(b);
+      const sqmidway::Pose & poseA = inPass ? cache->preparedPose(a) : poseOf(a, shapeA);
+      const sqmidway::Pose & poseB = inPass ? cache->preparedPose(b) : poseOf(b, shapeB);
 
       sqmidway::MidwayPoint warm;
       warm.mu = 0.0;  // no midway point unless the history has one
+      const double state = hist ? hist[warm_offset + WARM_STATE] : STATE_NONE;
       if (hist) {
-        const double state = hist[warm_offset + WARM_STATE];
         if (state > 0.5) {
           warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
           warm.mu = hist[warm_offset + WARM_MU];
@@ -210,7 +218,24 @@ namespace ContactModels
         }
         warm.separatingAxis = static_cast<int>(hist[warm_offset + WARM_AXIS]) - 1;
       }
-      const sqmidway::PairContact c = sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, hist ? &warm : nullptr, solver, diag);
+      const sqmidway::MidwayPoint * const warmStart = hist ? &warm : nullptr;
+      const bool spheres = shapeA.path == sqmidway::ShapePath::SPHERE && shapeB.path == sqmidway::ShapePath::SPHERE;
+      const int verdict = spheres ? -2 : sqmidway::prescreenPair(shapeA, poseA, shapeB, poseB, warmStart);
+      if (verdict >= -1) {  // separated by a plane: no solve, the warm start's midway point is kept
+        ++diag.prescreened;
+        recordSolve(sidata.i, 0, 0, false);
+        if (sidata.j < atom->nlocal) recordSolve(sidata.j, 0, 0, false);
+        if (hist) {
+          hist[warm_offset + WARM_STATE] = STATE_APART;
+          if (!sqmidway::isUsable(warm)) hist[warm_offset + WARM_MU] = 0.0;
+          for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
+          hist[warm_offset + WARM_AXIS] = verdict + 1;
+        }
+        if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
+        return false;
+      }
+      const sqmidway::PairContact c = spheres ? sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, warmStart, solver, diag)
+                                              : sqmidway::solveMidwayContact(shapeA, poseA, shapeB, poseB, warmStart, solver, diag);
       const bool failed = c.status == sqmidway::ContactStatus::FAILED;
       recordSolve(sidata.i, c.iterations, c.fallbacks, failed);
       if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, c.fallbacks, failed);
@@ -218,7 +243,9 @@ namespace ContactModels
       if (failed) countFailure("pair");
       if (hist) {
         const bool usable = !failed && sqmidway::isUsable(c.midway);  // otherwise the next step starts cold
-        hist[warm_offset + WARM_STATE] = !usable ? STATE_NONE : (c.midway.touching ? STATE_TOUCHING : STATE_APART);
+        hist[warm_offset + WARM_STATE] = failed ? STATE_NONE
+                                       : (c.status == sqmidway::ContactStatus::CONTACT ? STATE_TOUCHING : STATE_APART);
+        hist[warm_offset + WARM_MU] = usable ? c.midway.mu : 0.0;  // 0: no midway point
         if (usable) {
           put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
           hist[warm_offset + WARM_MU] = c.midway.mu;
@@ -228,7 +255,7 @@ namespace ContactModels
         hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
-        separated(sidata);
+        if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
         return false;
       }
 
@@ -266,8 +293,17 @@ namespace ContactModels
 
     inline void endSurfacesIntersect(SurfacesIntersectData &, TriMesh *, double * const) {}
     inline void surfacesClose(SurfacesCloseData &, ForceData &, ForceData &) {}
-    void beginPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
-    void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
+    // The pair loop (pair_gran_base.h) brackets its pairs with beginPass and endPass, and moves nothing in
+    // between: shapes are validated and poses (with their quadrics) built here, once per particle and
+    // step, and the pairs read them unchecked. Wall fixes call neither and take the checked path.
+    void beginPass(SurfacesIntersectData &, ForceData &, ForceData &)
+    {
+      const int nall = atom->nlocal + atom->nghost;
+      cache->reserve(atom->nmax);
+      for (int k = 0; k < nall; ++k) poseOf(k, shapeOf(k));
+      inPass = true;
+    }
+    void endPass(SurfacesIntersectData &, ForceData &, ForceData &) { inPass = false; }
     inline void tally_pp(double, int, int, int) {}
     inline void tally_pw(double, int, int, int) {}
 
@@ -331,7 +367,8 @@ namespace ContactModels
         sqmidway::Vec3 point = x, normal;
         point[type] = param[0];
         normal[type] = x[type] > param[0] ? 1.0 : -1.0;  // towards the particle's side, as stock's Plane
-        w = sqmidway::contactWithPlane(shapeOf(i), poseOf(i), point, normal, solver);
+        const sqmidway::Shape & shape = shapeOf(i);
+        w = sqmidway::contactWithPlane(shape, poseOf(i, shape), point, normal, solver);
       } else if (type == XCYLINDER || type == YCYLINDER || type == ZCYLINDER) {
         const int axis = type - XCYLINDER;
         const double radius = param[0];  // > 0, checked by fix wall/gran (patches/0003)
@@ -346,7 +383,8 @@ namespace ContactModels
         }
         sqmidway::Vec3 direction;
         direction[axis] = 1.0;
-        w = sqmidway::contactInsideCylinder(shapeOf(i), poseOf(i), axisPoint, direction, radius, solver, diag);
+        const sqmidway::Shape & shape = shapeOf(i);
+        w = sqmidway::contactInsideCylinder(shape, poseOf(i, shape), axisPoint, direction, radius, solver, diag);
       } else
         error->one(FLERR, "surface superquadric/midway: unknown primitive wall type");
       if (!publishWallContact(sidata, w)) return false;
@@ -371,7 +409,8 @@ namespace ContactModels
       const sqmidway::Vec3 cp0{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]};
       if (sidata.mesh) {
         const sqmidway::Vec3 m{sidata.en[0], sidata.en[1], sidata.en[2]};
-        if (!publishWallContact(sidata, sqmidway::contactWithPlane(shapeOf(i), poseOf(i), cp0, m, solver))) return;
+        const sqmidway::Shape & shape = shapeOf(i);
+        if (!publishWallContact(sidata, sqmidway::contactWithPlane(shape, poseOf(i, shape), cp0, m, solver))) return;
         MultiVectorContainer<double,3,3> * const nodeVelocity =
             sidata.mesh->prop().getElementProperty<MultiVectorContainer<double,3,3> >("v");
         if (!nodeVelocity) return;  // a fixed mesh: v_j is zero

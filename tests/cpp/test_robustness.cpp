@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <random>
+#include <utility>
 
 using namespace sqtest;
 
@@ -65,19 +66,21 @@ TEST(Robustness, GarbageWarmStartsGiveTheColdResult) {
   const PairContact cold = solve(si, pi, sj, pj);
   ASSERT_EQ(cold.status, ContactStatus::CONTACT);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const MidwayPoint garbage[] = {
+  const std::pair<Vec3, double> garbage[] = {
       {{1e6, -1e6, 3e7}, 1.0}, {{nan, 0, 0}, 1.0}, {{0, 0, 0}, 1.0},  // at centre i: no gradient
       {{0.8, 0.3, 0.6}, 1.0},                                          // at centre j
       {{0.1, 0.1, 0.1}, -1.0}, {{0.1, 0.1, 0.1}, 0.0}, {{0.1, 0.1, 0.1}, nan}, {{0.1, 0.1, 0.1}, inf},
       {{0.1, 0.1, 0.1}, 1e-12}, {{0.1, 0.1, 0.1}, 1e12}, {{-3.0, 2.0, 1.0}, 1.0}};
   Diagnostics diag;
-  for (const MidwayPoint& warm : garbage) {
-    const PairContact r = solve(si, pi, sj, pj, &diag, &warm);
-    expectValid(r);
-    ASSERT_EQ(r.status, ContactStatus::CONTACT);
-    EXPECT_NEAR(r.overlap, cold.overlap, 1e-12);
-    EXPECT_NEAR(norm(r.normal - cold.normal), 0.0, 1e-10);
-  }
+  for (const auto& [offset, mu] : garbage)
+    for (bool touching : {false, true}) {  // touching: the pre-screens are skipped too
+      const MidwayPoint warm = warmStartAt(offset, mu, touching);
+      const PairContact r = solve(si, pi, sj, pj, &diag, &warm);
+      expectValid(r);
+      ASSERT_EQ(r.status, ContactStatus::CONTACT);
+      EXPECT_NEAR(r.overlap, cold.overlap, 1e-12);
+      EXPECT_NEAR(norm(r.normal - cold.normal), 0.0, 1e-10);
+    }
   EXPECT_GT(diag.dampedFallbacks, 0u);
   EXPECT_EQ(diag.failures, 0u);
 }
@@ -129,7 +132,7 @@ TEST(Robustness, RandomAdversarialPairsNeverProduceNaN) {
     const double reach = 1.2 * (std::max({si.a, si.b, si.c}) + std::max({sj.a, sj.b, sj.c}));
     const Pose pj = poseFromAxisAngle(pi.centre + (reach * std::pow(unit(rng), 2)) * Vec3{u(rng), u(rng), u(rng)},
                                       {u(rng), u(rng), 1.0}, 4 * u(rng));
-    const MidwayPoint junk{{1e3 * u(rng), u(rng), 0.0}, std::exp(20 * u(rng))};
+    const MidwayPoint junk = warmStartAt({1e3 * u(rng), u(rng), 0.0}, std::exp(20 * u(rng)), k % 8 == 0);
     const PairContact r = solve(si, pi, sj, pj, &diag, k % 4 == 0 ? &junk : nullptr);
     expectValid(r);
     if (r.status == ContactStatus::CONTACT) ++contacts;
