@@ -149,9 +149,8 @@ namespace ContactModels
     {
 #ifdef SUPERQUADRIC_ACTIVE_FLAG
       if (atom->superquadric_flag) {
-        const double * q = atom->quaternion[k], * I = atom->inertia[k];
-        const sqmidway::Pose pose = sqmidway::makePose(sqmidway::Vec3{}, q[0], q[1], q[2], q[3]);
-        return sqmidway::inverseInertiaAbout(pose.rotation, sqmidway::Vec3{I[0], I[1], I[2]}, e);
+        const double * q = atom->quaternion[k], * I = atom->inertia[k];  // q is unit (the integrator normalises it)
+        return sqmidway::inverseInertiaAboutBody(sqmidway::Vec3{I[0], I[1], I[2]}, sqmidway::rotateToBody(q[0], q[1], q[2], q[3], e));
       }
 #endif
       const double r = atom->radius[k];

@@ -9,6 +9,7 @@
 
 #include "superquadric_midway_algebra.h"
 #include "superquadric_midway_hertz.h"
+#include "superquadric_midway_shape.h"
 
 #include <algorithm>
 #include <cmath>
@@ -84,9 +85,12 @@ inline double mindlinElasticEnergy(double d, double dmax, double Fmax) {
 
 // Inverse moment of inertia of a body about the world direction dir (unit): dir_b^T diag(1/I) dir_b
 // with dir_b = rotation^T dir (rotation: body -> world, principal moments in the body frame).
-inline double inverseInertiaAbout(const Mat3& rotation, const Vec3& principal, const Vec3& dir) {
-  const Vec3 b = transposeTimes(rotation, dir);
+inline double inverseInertiaAboutBody(const Vec3& principal, const Vec3& bodyDir) {
+  const Vec3& b = bodyDir;
   return b.x * b.x / principal.x + b.y * b.y / principal.y + b.z * b.z / principal.z;
+}
+inline double inverseInertiaAbout(const Mat3& rotation, const Vec3& principal, const Vec3& dir) {
+  return inverseInertiaAboutBody(principal, transposeTimes(rotation, dir));
 }
 
 struct RollingTorque {

@@ -27,6 +27,42 @@ struct RigidGradient {
   Vec3 centreI, rotationI, centreJ, rotationJ;
 };
 
+namespace detail {
+
+// lambda <- J^-T lambda for the midway Jacobian J of eqs. 2-3 in (X, mu) at the converged state. Two
+// ellipsoids: A = H_i + mu^2 H_j is positive definite and symmetric, so with the right-hand side (p, q),
+// A l + (grad G_i - grad G_j) m = p, 2 mu grad G_j . l = q give m = (grad G_j . A^-1 p - q / (2 mu)) /
+// (grad G_j . A^-1 (grad G_i - grad G_j)), l = A^-1 p - m A^-1 (grad G_i - grad G_j). Otherwise, and
+// where that is singular, the LU factors of J; on touching flat patches X0 slides freely along them and
+// delta does not, so a tiny shift of the X-X block picks the least-motion X0.
+inline bool solveMidwayAdjoint(const FunctionEval& fi, const FunctionEval& fj, double mu, bool ellipsoids, double lambda[4]) {
+  if (ellipsoids) {
+    Mat3 A;
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) A.m[k][l] = fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l];
+    const Vec3 rhs[2] = {{lambda[0], lambda[1], lambda[2]}, fi.gradient - fj.gradient};
+    Vec3 y[2];
+    const double complement = solveSymmetric3(A, rhs, y, 2) ? dot(fj.gradient, y[1]) : 0.0;
+    if (std::fabs(complement) > 1e-12 * norm(fj.gradient) * norm(y[1])) {
+      const double m = (dot(fj.gradient, y[0]) - lambda[3] / (2.0 * mu)) / complement;
+      const Vec3 l = y[0] - m * y[1];
+      lambda[0] = l.x;
+      lambda[1] = l.y;
+      lambda[2] = l.z;
+      lambda[3] = m;
+      return isFinite(l) && std::isfinite(m);
+    }
+  }
+  double J[4][4];
+  midwayJacobian(fi, fj, mu, 1.0, J);
+  LuFactors<4> jacobian;
+  if (!jacobian.factorShifted(J, 3, 1e-9)) return false;
+  jacobian.solveTransposed(lambda);
+  return true;
+}
+
+}  // namespace detail
+
 // grad (delta + radiusWeight R*) of a CONTACT result c of solvePairContact(si, pi, sj, pj). False where
 // the midway point is not locally unique and no shift makes it so, or on non-finite data.
 inline bool potentialGradient(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const PairContact& c,
@@ -66,14 +102,8 @@ inline bool potentialGradient(const Shape& si, const Pose& pi, const Shape& sj, 
   const Vec3 Q = (1.0 / gradINorm) * (slopeN - dot(slopeN, n) * n);
   const Vec3 p = slopeX + fi.hessian * Q;
 
-  double A[4][4];
-  detail::midwayJacobian(fi, fj, mu, 1.0, A);
-  detail::LuFactors<4> jacobian;
-  // Touching flat patches: X0 slides freely along them, delta does not; a tiny shift of the X-X
-  // block picks the least-motion X0.
-  if (!jacobian.factorShifted(A, 3, 1e-9)) return false;
   double lambda[4] = {p.x, p.y, p.z, 0.0};
-  jacobian.solveTransposed(lambda);
+  if (!detail::solveMidwayAdjoint(fi, fj, mu, usesQuadric(si, pi) && usesQuadric(sj, pj), lambda)) return false;
   const Vec3 l3{lambda[0], lambda[1], lambda[2]};
 
   // b = (-(dGrad_i + mu^2 dGrad_j), grad G_i . u_i0 - grad G_j . u_j0), dGrad = dw x grad G - H u_0, u_0 the

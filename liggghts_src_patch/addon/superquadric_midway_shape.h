@@ -98,6 +98,13 @@ inline Pose makePose(const Vec3& centre, double qw, double qx, double qy, double
   R[2][0] = 2 * (i * k - j * w);         R[2][1] = 2 * (j * k + i * w);         R[2][2] = w * w - i * i - j * j + k * k;
   return p;
 }
+// R^T v for the rotation R of the unit quaternion (w, x, y, z), without building R:
+// R^T v = v + 2 u x (u x v - w v) with u = (x, y, z).
+inline Vec3 rotateToBody(double qw, double qx, double qy, double qz, const Vec3& v) {
+  const Vec3 u{qx, qy, qz};
+  const Vec3 t = cross(u, v) - qw * v;
+  return v + 2.0 * cross(u, t);
+}
 inline Vec3 toBody(const Pose& p, const Vec3& X) { return transposeTimes(p.rotation, X - p.centre); }
 inline Vec3 toWorld(const Pose& p, const Vec3& x) { return p.centre + p.rotation * x; }
 

@@ -28,8 +28,8 @@ import scene_bench  # noqa: E402
 
 # First match wins; the patterns are matched against perf's demangled symbol names.
 GROUPS = [
-    ("add-on: pre-screens", r"boundingBoxSeparatingAxis|separatedAlong|supportFunction"),
-    ("add-on: gradient", r"potentialGradient|meanCurvatureGradient|solveTransposed"),
+    ("add-on: pre-screens", r"prescreenPair|prescreenedContact|boundingBoxSeparatingAxis|separatedAlong|supportFunction"),
+    ("add-on: gradient", r"potentialGradient|meanCurvatureGradient|solveTransposed|solveMidwayAdjoint"),
     ("add-on: Newton", r"runNewton|newtonStep|schurStep|LuFactors|solveLinear|solveSymmetric3|MidwaySystem::evaluate"
                        r"|midwayJacobian|refinedColdStart|balancingMu|findCentreLinePoint|bisectWeightedGauges"
                        r"|minimiseWeightedGauges"),
@@ -37,7 +37,8 @@ GROUPS = [
                                   r"|scaledGauge"),
     ("add-on: surface points and curvature", r"distanceToSurface|surfaceAt|meanCurvature|pairContactAt|supportPoint"
                                              r"|rayQuadricRoot|levelSetMeanCurvature"),
-    ("add-on: solve driver and poses", r"solvePairContact|withQuadric|makePose|rotateDiagonal|sphereSphereContact"),
+    ("add-on: solve driver and poses", r"solvePairContact|solveMidwayContact|withQuadric|makePose|rotateDiagonal"
+                                       r"|sphereSphereContact"),
     ("add-on: wrapper and cache", r"sqmidway::ParticleCache|SURFACE_SUPERQUADRIC_MIDWAY|ContactModels::SurfaceModel<6>"),
     ("walls (fix wall/gran, meshes)", r"FixWallGran|TriMesh|MultiNodeMesh|resolveTri|contactWithPlane"
                                       r"|contactInsideCylinder|wallContactAt"),

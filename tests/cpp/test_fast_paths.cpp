@@ -207,3 +207,20 @@ TEST(WarmStart, ExtrapolationFromTheLastStepSavesIterationsAndChangesNoResult) {
   RecordProperty("newton_iterations", std::to_string(extrapolatedIterations) + " extrapolated, " +
                                           std::to_string(plainIterations) + " plain, over 780 warm solves");
 }
+
+TEST(QuaternionPath, RotateToBodyEqualsTheTransposedRotationMatrix) {
+  // The rolling model's body-frame direction from the unit quaternion, against makePose's matrix.
+  std::mt19937 rng(16);
+  std::normal_distribution<double> g;
+  for (int k = 0; k < 1000; ++k) {
+    double q[4], len = 0.0;
+    for (double& c : q) {
+      c = g(rng);
+      len += c * c;
+    }
+    for (double& c : q) c /= std::sqrt(len);
+    const Vec3 v{g(rng), g(rng), g(rng)};
+    const Vec3 expected = transposeTimes(makePose({}, q[0], q[1], q[2], q[3]).rotation, v);
+    EXPECT_NEAR(norm(rotateToBody(q[0], q[1], q[2], q[3], v) - expected), 0.0, 1e-14 * norm(v)) << k;
+  }
+}
