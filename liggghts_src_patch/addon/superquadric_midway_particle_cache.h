@@ -71,8 +71,15 @@ class ParticleCache {
     return e.pose;
   }
 
-  // Shape and pose of particle k as the last shape(k, ...) and pose(k, ...) left them, unchecked: for a
-  // pass that has called both for every particle it touches, with nothing moved since.
+  // A pass: a stretch of calls (LIGGGHTS's pair loop) in which no particle moves. The first use of a
+  // particle in a pass checks and builds its entry (shape(), pose(), then markPrepared); later uses in
+  // the same pass read it unchecked (preparedShape, preparedPose). So a pass prepares only the particles
+  // it touches, each once.
+  void beginPass() { ++pass_; }
+  bool isPrepared(int k) const {
+    return k < static_cast<int>(entries_.size()) && entries_[static_cast<std::size_t>(k)].pass == pass_;
+  }
+  void markPrepared(int k) { entries_[static_cast<std::size_t>(k)].pass = pass_; }
   const Shape& preparedShape(int k) const { return entries_[static_cast<std::size_t>(k)].shape; }
   const Pose& preparedPose(int k) const { return entries_[static_cast<std::size_t>(k)].pose; }
 
@@ -105,6 +112,7 @@ class ParticleCache {
     Pose pose;
     std::int64_t countsStep = -1;
     SolverCounts counts;
+    std::uint64_t pass = 0;  // the pass in which shape and pose were last prepared (0: none)
   };
   static bool equal(const double* a, const double* b, int n) {
     for (int k = 0; k < n; ++k)
@@ -112,6 +120,7 @@ class ParticleCache {
     return true;
   }
   std::vector<Entry> entries_;
+  std::uint64_t pass_ = 0;
 };
 
 }  // namespace sqmidway

@@ -99,7 +99,7 @@ namespace ContactModels
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
     bool warned_failure;
-    bool inPass;  // between beginPass and endPass of the pair loop: every particle's shape and pose are prepared
+    bool inPass;  // between beginPass and endPass of the pair loop (see beginPass)
     sqmidway::ParticleCache own_cache;  // used with stock atom_style superquadric
     sqmidway::ParticleCache * cache;    // atom_style superquadric/midway's, or own_cache
 
@@ -200,8 +200,8 @@ namespace ContactModels
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
       if (!inPass) cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
-      const sqmidway::Shape & shapeA = inPass ? cache->preparedShape(a) : shapeOf(a);
-      const sqmidway::Shape & shapeB = inPass ? cache->preparedShape(b) : shapeOf(b);
+      const sqmidway::Shape & shapeA = inPass ? prepared(a) : shapeOf(a);
+      const sqmidway::Shape & shapeB = inPass ? prepared(b) : shapeOf(b);
       const sqmidway::Pose & poseA = inPass ? cache->preparedPose(a) : poseOf(a, shapeA);
       const sqmidway::Pose & poseB = inPass ? cache->preparedPose(b) : poseOf(b, shapeB);
 
@@ -294,14 +294,22 @@ namespace ContactModels
     inline void endSurfacesIntersect(SurfacesIntersectData &, TriMesh *, double * const) {}
     inline void surfacesClose(SurfacesCloseData &, ForceData &, ForceData &) {}
     // The pair loop (pair_gran_base.h) brackets its pairs with beginPass and endPass, and moves nothing in
-    // between: shapes are validated and poses (with their quadrics) built here, once per particle and
-    // step, and the pairs read them unchecked. Wall fixes call neither and take the checked path.
+    // between: a particle's shape is validated and its pose (with its quadric) built at its first pair
+    // of the pass, once, and its later pairs read them unchecked. Wall fixes call neither and take the
+    // checked path.
     void beginPass(SurfacesIntersectData &, ForceData &, ForceData &)
     {
-      const int nall = atom->nlocal + atom->nghost;
-      cache->reserve(atom->nmax);
-      for (int k = 0; k < nall; ++k) poseOf(k, shapeOf(k));
+      cache->reserve(atom->nmax);  // no reallocation in the pass: the prepared references stay valid
+      cache->beginPass();
       inPass = true;
+    }
+    const sqmidway::Shape & prepared(int k)
+    {
+      if (!cache->isPrepared(k)) {
+        poseOf(k, shapeOf(k));
+        cache->markPrepared(k);
+      }
+      return cache->preparedShape(k);
     }
     void endPass(SurfacesIntersectData &, ForceData &, ForceData &) { inPass = false; }
     inline void tally_pp(double, int, int, int) {}

@@ -52,7 +52,7 @@ GROUPS = [
     ("communication", r"Comm|MPI|ompi|opal|pmix|mca_"),
     ("libm (sqrt, pow, cbrt, sincos)", r"^(__)?(pow|cbrt|sqrt|sincos|exp|log|atan2|cos|sin)|libm|__ieee754"),
 ]
-# perf report --comm liggghts --sort dso,symbol: "  9.91%  liggghts  [.] symbol   -  -" (trailing srcline columns)
+# perf report --comm <binary> --sort dso,symbol: "  9.91%  liggghts  [.] symbol   -  -" (trailing srcline columns)
 LINE = re.compile(r"^\s*([0-9.]+)%\s+(\S+)\s+\[[.k]\]\s+(.*?)(\s+-\s+-)?\s*$")
 
 
@@ -80,7 +80,7 @@ def profile(args) -> pd.DataFrame:
             sys.exit(f"perf record failed:\n{run.stdout[-2000:]}\n{run.stderr[-2000:]}")
         loop = scene_bench.LOOP.findall(run.stdout)
         report = subprocess.run(["perf", "report", "-i", str(data), "--stdio", "--no-children", "--sort", "dso,symbol",
-                                 "--comm", "liggghts"], capture_output=True, text=True, check=True).stdout
+                                 "--comm", args.binary.name[:15]], capture_output=True, text=True, check=True).stdout
     rows = []
     for line in report.splitlines():
         match = LINE.match(line)

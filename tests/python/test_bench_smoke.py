@@ -43,6 +43,9 @@ def test_benchmark_writes_the_expected_tables(quick_run):
             [f"{c}_{s}" for c in ERROR_COLUMNS for s in ("median", "p99", "max")]:
         assert column in summary.columns, column
     assert (quick_run / "contact_pareto.png").stat().st_size > 0
+    ratios = pd.read_csv(quick_run / "contact_pareto_cost_ratios.csv")
+    assert list(ratios.columns) == ["run", "cold", "warm", "cold_ellipsoids", "warm_ellipsoids"]
+    assert (ratios[["cold", "warm"]] > 0).all().all()
 
 
 def test_addon_matches_the_reference_to_1e_8(quick_run):
