@@ -1,7 +1,8 @@
 // Midway-point contact detection for two superquadrics after Wang & Ji (2019), Acta Phys. Sin. 68:234501,
-// eqs. 2-3 (header-only C++17, no LIGGGHTS includes; see doc/kernels.md): the cheap pre-screens, Newton
-// on the midway system with its fallbacks, and the overlap along the common normal with the
-// mean-curvature radii (eq. 6) at the two surface points.
+// eqs. 2-3 (header-only C++17, no LIGGGHTS includes; see doc/kernels.md): Newton on the midway system
+// with its fallbacks, the overlap along the common normal with the mean-curvature radii (eq. 6) at the
+// two surface points, and solvePairContact, which puts the pre-screens (superquadric_midway_prescreen.h)
+// in front.
 //
 // All shape functions here are the normalised G = H - 1 of superquadric_midway_shape.h, so the midway
 // point is the point where both particles, scaled about their centres by the same factor
@@ -10,6 +11,8 @@
 #define SUPERQUADRIC_MIDWAY_SOLVER_H
 
 #include "superquadric_midway_algebra.h"
+#include "superquadric_midway_contact.h"
+#include "superquadric_midway_prescreen.h"
 #include "superquadric_midway_shape.h"
 #include "superquadric_midway_surface.h"
 
@@ -21,73 +24,6 @@
 #include <string>
 
 namespace sqmidway {
-
-struct SolverSettings {
-  double residualTolerance = 1e-10;   // on |grad G_i + mu^2 grad G_j| / |grad G_i| and on |G_i - G_j|
-  double roundingFloorResidual = 1e-9;  // accepted when Newton's step has shrunk to round-off
-  double flatPatchResidual = 1e-7;      // accepted where the Jacobian is singular (parallel flat faces)
-  int maxNewtonIterations = 25;
-  int maxDampedIterations = 80;
-  int maxBisectionSteps = 64;
-  int maxPolishIterations = 8;  // plain Newton after the bisection
-  int coldStartRefinements = 1;  // support-point updates of the cold start's common normal (0: centre line)
-  double curvatureCapFactor = 10.0;   // local radius R <= curvatureCapFactor * volume-equivalent radius
-};
-
-inline std::string validateCurvatureCapFactor(double factor) {
-  std::ostringstream msg;
-  if (!(factor > 0.0 && std::isfinite(factor))) msg << "curvature cap factor must be finite and > 0 (got " << factor << ")";
-  return msg.str();
-}
-
-// Counters accumulated over calls; a wrapper keeps one per rank and reports it.
-struct Diagnostics {
-  std::uint64_t coldSolves = 0, warmSolves = 0;
-  std::uint64_t coldIterations = 0, warmIterations = 0;  // Newton iterations of every stage
-  std::uint64_t dampedFallbacks = 0;  // plain Newton failed, line-searched Newton from the cold start
-  std::uint64_t robustFallbacks = 0;  // that failed too, bisection on the weight of the two gauges
-  std::uint64_t wallFallbacks = 0;    // cylinder: the sampled maximum needed refinement
-  std::uint64_t failures = 0;         // FAILED results (no force)
-  std::uint64_t closedFormSolves = 0; // sphere-sphere pairs, no iteration
-  std::uint64_t prescreened = 0;      // rejected by a support-function or bounding-box test, no iteration
-  double meanColdIterations() const { return coldSolves ? double(coldIterations) / double(coldSolves) : 0.0; }
-  double meanWarmIterations() const { return warmSolves ? double(warmIterations) / double(warmSolves) : 0.0; }
-};
-
-enum class ContactStatus : std::uint8_t { NO_CONTACT, CONTACT, FAILED };
-
-// What a wrapper stores per pair for the next step. The offset is relative to centre i, so it survives
-// periodic images and translation of the pair.
-struct MidwayPoint {
-  Vec3 offsetFromCentreI;
-  double mu = 1.0;           // <= 0: no midway point (isUsable is false)
-  Vec3 offsetChange;         // how offset and mu changed over the last solved step: the next warm start
-  double muChange = 0.0;     // is extrapolated by them (a smooth motion then needs about one Newton step)
-  bool touching = false;     // the pair was in contact: the next solve skips the pre-screens
-  int separatingAxis = -1;   // a bounding-box axis (0-14) that separated the pair, tested first next time
-};
-
-// A warm start the next step can use (NO_CONTACT results carry one too, pre-screened ones only if they had one).
-inline bool isUsable(const MidwayPoint& p) {
-  return isFinite(p.offsetFromCentreI) && std::isfinite(p.mu) && p.mu > 0.0;
-}
-
-struct PairContact {
-  ContactStatus status = ContactStatus::FAILED;  // FAILED: nothing below is meaningful, apply no force
-  MidwayPoint midway;            // also set for NO_CONTACT
-  double scaleAtMidway = 0.0;    // t = H_i(X0) = H_j(X0) (not set by the pre-screens)
-  Vec3 normal;                   // unit, out of i towards j (LIGGGHTS sidata.en is -normal)
-  Vec3 surfacePointI, surfacePointJ, contactPoint;
-  double overlap = 0.0;          // |surfacePointI - surfacePointJ|
-  double curvatureI = 0.0, curvatureJ = 0.0;  // mean curvature of i at surfacePointI, of j at surfacePointJ
-  double radiusI = 0.0, radiusJ = 0.0, effectiveRadius = 0.0;  // capped local radii, R* = RiRj/(Ri+Rj)
-  // The converged state that potentialGradient differentiates (CONTACT only): both shape functions with
-  // their Hessians at the midway point, and their gradients at the two surface points.
-  FunctionEval midwayShapeI, midwayShapeJ;
-  Vec3 surfaceGradientI, surfaceGradientJ;
-  int iterations = 0;
-  int fallbacks = 0;             // fallback stages this solve needed (line-searched restart, bisection)
-};
 
 namespace detail {
 
@@ -436,84 +372,6 @@ inline PairContact pairContactAt(const MidwaySystem& sys, const MidwayIterate& i
 }
 
 }  // namespace detail
-
-// ---------------------------------------------------------------- pre-screens
-// Separating-axis test of the boxes |x| <= a, |y| <= b, |z| <= c that contain the particles (15 axes,
-// Gottschalk et al. 1996): the index (0-14) of an axis that separates them, or -1 if none does, i.e. if
-// the particles may touch. Axis `firstAxis` (the last step's separating axis) is tested first.
-inline int boundingBoxSeparatingAxis(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, int firstAxis = -1) {
-  const double A[3] = {si.a, si.b, si.c}, B[3] = {sj.a, sj.b, sj.c};
-  const Mat3 R = transpose(pi.rotation) * pj.rotation;  // j's axes in i's frame
-  const Vec3 t = transposeTimes(pi.rotation, pj.centre - pi.centre);
-  const double slack = 1e-12 * (A[0] + A[1] + A[2] + B[0] + B[1] + B[2]);
-  double absR[3][3];
-  for (int k = 0; k < 3; ++k)
-    for (int l = 0; l < 3; ++l) absR[k][l] = std::fabs(R.m[k][l]) + 1e-12;  // parallel edges: no zero axis
-  // Axes 0-2: i's faces, 3-5: j's faces, 6 + 3k + l: the edge cross products of i's axis k and j's axis l.
-  auto separates = [&](int axis) {
-    if (axis < 3)
-      return std::fabs(t[axis]) > A[axis] + B[0] * absR[axis][0] + B[1] * absR[axis][1] + B[2] * absR[axis][2] + slack;
-    if (axis < 6) {
-      const int k = axis - 3;
-      const double tk = t[0] * R.m[0][k] + t[1] * R.m[1][k] + t[2] * R.m[2][k];
-      return std::fabs(tk) > B[k] + A[0] * absR[0][k] + A[1] * absR[1][k] + A[2] * absR[2][k] + slack;
-    }
-    const int k = (axis - 6) / 3, l = (axis - 6) % 3;
-    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3, l1 = (l + 1) % 3, l2 = (l + 2) % 3;
-    const double ra = A[k1] * absR[k2][l] + A[k2] * absR[k1][l];
-    const double rb = B[l1] * absR[k][l2] + B[l2] * absR[k][l1];
-    return std::fabs(t[k2] * R.m[k1][l] - t[k1] * R.m[k2][l]) > ra + rb + slack;
-  };
-  if (firstAxis >= 0 && firstAxis < 15 && separates(firstAxis)) return firstAxis;
-  for (int axis = 0; axis < 15; ++axis)
-    if (axis != firstAxis && separates(axis)) return axis;
-  return -1;
-}
-// False only if the particles certainly do not touch.
-inline bool boundingBoxesOverlap(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj) {
-  return boundingBoxSeparatingAxis(si, pi, sj, pj) < 0;
-}
-
-// True if a plane normal to n (pointing from i towards j, any length: the test is homogeneous in n)
-// separates the particles: h_i(n) + h_j(-n) < n . (c_j - c_i), with a round-off margin so that touching
-// pairs are never rejected.
-inline bool separatedAlong(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const Vec3& n) {
-  const double hi = supportFunction(si, pi, n), hj = supportFunction(sj, pj, -n);
-  return hi + hj + 1e-12 * (hi + hj) < dot(n, pj.centre - pi.centre);
-}
-
-// The pre-screens of solvePairContact. Unless the pair touched at the warm start: for two ellipsoids
-// (cheap support functions) the plane of the warm start's normal, then the plane normal to the centre
-// line; then for every shape the bounding boxes, the last separating axis first. Returns -2 if the pair
-// may touch (solve it), -1 if a support plane separates it, else the separating box axis (0-14).
-inline int prescreenPair(const Shape& si, const Pose& pi, const Shape& sj, const Pose& pj, const MidwayPoint* warmStart) {
-  const bool warm = warmStart != nullptr && isUsable(*warmStart);
-  if (warm && warmStart->touching) return -2;
-  if (si.path != ShapePath::GENERAL && sj.path != ShapePath::GENERAL) {
-    if (warm) {
-      const Vec3 g = evaluateShapeFunction(si, pi, pi.centre + warmStart->offsetFromCentreI, false).gradient;
-      if (isFinite(g) && norm(g) > 0.0 && separatedAlong(si, pi, sj, pj, g)) return -1;
-    }
-    const Vec3 d = pj.centre - pi.centre;
-    if (norm(d) > 0.0 && separatedAlong(si, pi, sj, pj, d)) return -1;
-  }
-  const int axis = boundingBoxSeparatingAxis(si, pi, sj, pj, warmStart ? warmStart->separatingAxis : -1);
-  return axis >= 0 ? axis : -2;
-}
-
-// The result of a pair that prescreenPair separated (verdict >= -1): NO_CONTACT, the warm start's
-// midway point kept (without extrapolation) for the next step.
-inline PairContact prescreenedContact(const MidwayPoint* warmStart, int verdict) {
-  PairContact r;
-  r.status = ContactStatus::NO_CONTACT;
-  if (warmStart != nullptr && isUsable(*warmStart)) r.midway = *warmStart;
-  else r.midway.mu = 0.0;  // no warm start: the pair may be far apart
-  r.midway.offsetChange = Vec3{};
-  r.midway.muChange = 0.0;
-  r.midway.touching = false;
-  r.midway.separatingAxis = verdict;
-  return r;
-}
 
 // ---------------------------------------------------------------- pair contact
 // The midway point (eqs. 2-3) of a pair that may touch: line-searched Newton from the warm start (if

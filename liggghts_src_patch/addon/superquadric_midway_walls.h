@@ -5,7 +5,7 @@
 #ifndef SUPERQUADRIC_MIDWAY_WALLS_H
 #define SUPERQUADRIC_MIDWAY_WALLS_H
 
-#include "superquadric_midway_solver.h"
+#include "superquadric_midway_contact.h"
 #include "superquadric_midway_surface.h"
 
 #include <cmath>

@@ -248,7 +248,6 @@ namespace ContactModels
         hist[warm_offset + WARM_MU] = usable ? c.midway.mu : 0.0;  // 0: no midway point
         if (usable) {
           put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
-          hist[warm_offset + WARM_MU] = c.midway.mu;
           put(c.midway.offsetChange, &hist[warm_offset + WARM_DX]);
           hist[warm_offset + WARM_DMU] = c.midway.muChange;
         }

@@ -26,10 +26,11 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import scene_bench  # noqa: E402
 
-# First match wins; the patterns are matched against perf's demangled symbol names.
+# First match wins; the patterns are matched against perf's demangled symbol names (they also cover the
+# names of earlier builds, for --binary: contactGradient, boundingBoxesOverlap).
 GROUPS = [
-    ("add-on: pre-screens", r"prescreenPair|prescreenedContact|boundingBoxSeparatingAxis|separatedAlong|supportFunction"),
-    ("add-on: gradient", r"potentialGradient|meanCurvatureGradient|solveTransposed|solveMidwayAdjoint"),
+    ("add-on: pre-screens", r"prescreenPair|prescreenedContact|boundingBox|separatedAlong|supportFunction"),
+    ("add-on: gradient", r"potentialGradient|contactGradient|meanCurvatureGradient|solveTransposed|solveMidwayAdjoint"),
     ("add-on: Newton", r"runNewton|newtonStep|schurStep|LuFactors|solveLinear|solveSymmetric3|MidwaySystem::evaluate"
                        r"|midwayJacobian|refinedColdStart|balancingMu|findCentreLinePoint|bisectWeightedGauges"
                        r"|minimiseWeightedGauges"),
