@@ -1,6 +1,8 @@
 // Each fast path of the kernels against the path it replaces: the ellipsoid's world-frame quadric against
 // the body-frame formulas, and the pre-screens (support functions, the last separating axis first,
-// touching pairs skipping the screens) against the plain solve.
+// touching pairs skipping the screens) against the plain solve, the extrapolated warm start, the
+// quaternion path of the rolling model and the per-pass particle cache.
+#include "superquadric_midway_particle_cache.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>
@@ -223,4 +225,34 @@ TEST(QuaternionPath, RotateToBodyEqualsTheTransposedRotationMatrix) {
     const Vec3 expected = transposeTimes(makePose({}, q[0], q[1], q[2], q[3]).rotation, v);
     EXPECT_NEAR(norm(rotateToBody(q[0], q[1], q[2], q[3], v) - expected), 0.0, 1e-14 * norm(v)) << k;
   }
+}
+
+TEST(ParticleCache, APassPreparesEachParticleOnceAndANewPassChecksAgain) {
+  // The pair loop's prepared entries against the checked accessors: the same shape and pose (with the
+  // quadric) within a pass, and a moved particle rebuilt in the next pass.
+  ParticleCache cache;
+  cache.reserve(4);
+  const double axes[3] = {0.5, 0.7, 1.4}, blockiness[2] = {2.0, 2.0};
+  double x[3] = {0.1, -0.2, 0.3}, q[4] = {std::cos(0.4), std::sin(0.4), 0.0, 0.0};
+  cache.beginPass();
+  EXPECT_FALSE(cache.isPrepared(2));
+  std::string bad;
+  const Shape& shape = cache.shape(2, axes, blockiness, bad);
+  ASSERT_TRUE(bad.empty());
+  const Pose checked = cache.pose(2, x, q, shape);
+  cache.markPrepared(2);
+  EXPECT_TRUE(cache.isPrepared(2));
+  EXPECT_FALSE(cache.isPrepared(3));
+  const Pose& prepared = cache.preparedPose(2);
+  ASSERT_TRUE(prepared.hasQuadric);
+  EXPECT_EQ(norm(prepared.centre - checked.centre), 0.0);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(prepared.quadric.m[r][c], withQuadric(shape, makePose(prepared.centre, q[0], q[1], q[2], q[3])).quadric.m[r][c]);
+  EXPECT_EQ(cache.preparedShape(2).c, 1.4);
+  cache.beginPass();  // next step: the particle moved, and the pass must check it again
+  EXPECT_FALSE(cache.isPrepared(2));
+  x[0] = 0.25;
+  const Pose moved = cache.pose(2, x, q, cache.shape(2, axes, blockiness, bad));
+  EXPECT_EQ(moved.centre.x, 0.25);
+  EXPECT_EQ(cache.preparedPose(2).centre.x, 0.25);
 }
