@@ -17,7 +17,7 @@ plateau). Three families:
 * ``noise``: the all add-on run with another insertion seed. Its change against the reference is the
   run-to-run scatter that the per-run intervals (fit and frame scatter) leave out: the noise floor
   against which every swap and reduction is read. And the reference run again, alone on its core: the
-  jobs of sessions 2-3 ran two to a core (Open MPI bound both to core 0), so their CPU times carry that
+  jobs in SHARED_CORE_RUNS ran two to a core (Open MPI bound both to core 0), so their CPU times carry that
   load, and the repeat measures how much.
 * ``reduction``: the all add-on run (the reference) with one reduction each: E 10 MPa / 100 MPa / 1 GPa
   at their own Rayleigh dt, slice length (L = 10 mm with 150 particles, and L = 40 mm with 600), particle
@@ -75,7 +75,7 @@ REFERENCE = "addon"  # the all add-on run: the ablation's base and the reduction
 # speed-ups, whole-job and paired
 COST_REFERENCE = "addon_repeat"
 PROBE_STEPS = 3000  # rotation steps per cost probe: about 4 s of the reference
-# Two jobs of sessions 2 and 3 that were not re-run: they ran two at a time with both LIGGGHTS processes
+# Two jobs whose recorded CPU time was taken two at a time with both LIGGGHTS processes
 # bound to core 0 (Open MPI's default for every mpirun), which raised their CPU time: the reference took
 # 1031 s that way and 728 s alone on a core (addon_repeat). Their whole-job speed-ups are taken against
 # the reference under the same load; all others against COST_REFERENCE.

@@ -197,7 +197,7 @@ def test_a_continued_job_counts_the_cpu_time_of_its_interrupted_invocations(tmp_
     (job_dir / ablation.CPU_SEGMENTS).write_text("1200.5\n")
     monkeypatch.setattr(ablation, "RESULTS", tmp_path)
 
-    def stopped(*args, **kwargs):  # the deck run ends without a result: the session stopped it
+    def stopped(*args, **kwargs):  # the deck run ends without a result: a signal stopped it
         raise RuntimeError("mpirun exited 15")
 
     monkeypatch.setattr(ablation.study, "run_job", stopped)
