@@ -37,9 +37,7 @@ namespace detail {
 // delta does not, so a tiny shift of the X-X block picks the least-motion X0.
 inline bool solveMidwayAdjoint(const FunctionEval& fi, const FunctionEval& fj, double mu, bool ellipsoids, double lambda[4]) {
   if (ellipsoids) {
-    Mat3 A;
-    for (int k = 0; k < 3; ++k)
-      for (int l = 0; l < 3; ++l) A.m[k][l] = fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l];
+    const Mat3 A = midwayHessianBlock(fi, fj, mu);
     const Vec3 rhs[2] = {{lambda[0], lambda[1], lambda[2]}, fi.gradient - fj.gradient};
     Vec3 y[2];
     const double complement = solveSymmetric3(A, rhs, y, 2) ? dot(fj.gradient, y[1]) : 0.0;
@@ -85,7 +83,7 @@ inline bool potentialGradient(const Shape& si, const Pose& pi, const Shape& sj, 
   // R* = R_i R_j / (R_i + R_j), R = 1/K: dR* = -R*^2 (dK_i + dK_j); a capped radius does not change.
   auto radiusSlope = [&](const Shape& s, const Pose& p, double curvature, const Vec3& point) {
     if (radiusIsCapped(curvature, settings.curvatureCapFactor * s.volumeEquivalentRadius)) return Vec3{};
-    return (-radiusWeight * c.effectiveRadius * c.effectiveRadius) * meanCurvatureGradient(s, withQuadric(s, p), point);
+    return (-radiusWeight * c.effectiveRadius * c.effectiveRadius) * meanCurvatureGradient(s, p, point);
   };
   const Vec3 vI = radiusSlope(si, pi, c.curvatureI, c.surfacePointI);  // Phi' term vI . (motion of surface point I)
   const Vec3 vJ = radiusSlope(sj, pj, c.curvatureJ, c.surfacePointJ);

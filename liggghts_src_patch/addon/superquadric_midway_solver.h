@@ -27,11 +27,21 @@ namespace sqmidway {
 
 namespace detail {
 
+// The X-X block of the midway Jacobian in (X, mu): H_i + mu^2 H_j (symmetric; positive definite for
+// two ellipsoids).
+inline Mat3 midwayHessianBlock(const FunctionEval& fi, const FunctionEval& fj, double mu) {
+  Mat3 A;
+  for (int k = 0; k < 3; ++k)
+    for (int l = 0; l < 3; ++l) A.m[k][l] = fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l];
+  return A;
+}
+
 // Jacobian of eqs. 2-3 with respect to (X / L, mu), its rows scaled as MidwayIterate's residual
 // r = (L (grad G_i + mu^2 grad G_j), G_i - G_j); L = 1 gives the plain derivatives in (X, mu).
 inline void midwayJacobian(const FunctionEval& fi, const FunctionEval& fj, double mu, double L, double J[4][4]) {
+  const Mat3 A = midwayHessianBlock(fi, fj, mu);
   for (int k = 0; k < 3; ++k) {
-    for (int l = 0; l < 3; ++l) J[k][l] = L * L * (fi.hessian.m[k][l] + mu * mu * fj.hessian.m[k][l]);
+    for (int l = 0; l < 3; ++l) J[k][l] = L * L * A.m[k][l];
     J[k][3] = 2.0 * mu * L * fj.gradient[k];
     J[3][k] = L * (fi.gradient[k] - fj.gradient[k]);
   }
@@ -117,11 +127,8 @@ class MidwaySystem {
   // dmu = ((grad G_i - grad G_j) . y1 + G_i - G_j) / (2 mu (grad G_i - grad G_j) . y2), dX = y1 - 2 mu dmu y2.
   // The same step as the 4x4 LU; false where A or the complement is singular (the LU then decides).
   bool schurStep(const MidwayIterate& it, Vec3& dX, double& dmu) const {
-    Mat3 A;
-    const double mu2 = it.mu * it.mu;
-    for (int k = 0; k < 3; ++k)
-      for (int l = 0; l < 3; ++l) A.m[k][l] = it.fi.hessian.m[k][l] + mu2 * it.fj.hessian.m[k][l];
-    const Vec3 rhs[2] = {-1.0 * (it.fi.gradient + mu2 * it.fj.gradient), it.fj.gradient};
+    const Mat3 A = midwayHessianBlock(it.fi, it.fj, it.mu);
+    const Vec3 rhs[2] = {-1.0 * (it.fi.gradient + (it.mu * it.mu) * it.fj.gradient), it.fj.gradient};
     Vec3 y[2];
     if (!solveSymmetric3(A, rhs, y, 2)) return false;
     const Vec3 gap = it.fi.gradient - it.fj.gradient;
