@@ -26,9 +26,9 @@ mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.liggg
   -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
   -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.txt" 2>&1 &
 liggghts_pid=$!
-# progress: echo the stage and thermo lines while LIGGGHTS runs
+# progress: echo the stage lines and the progress lines (lib/progress.in) with their headers
 sleep 1
-tail -n +1 -f "$run/screen.txt" --pid "$liggghts_pid" | grep --line-buffered -E '^ +[0-9]+ |^(fill|settle|rotate|WARNING|ERROR)' &
+tail -n +1 -f "$run/screen.txt" --pid "$liggghts_pid" | grep --line-buffered -E '^ +Step |^(fill|settle|rotate|WARNING|ERROR)' &
 status=0
 wait "$liggghts_pid" || status=$?
 if [ "$status" -ne 0 ]; then

@@ -40,11 +40,13 @@ class Job:
     deck: str  # a file of inputs/
     variables: dict = field(hash=False)  # -var values
     replicate: int = 0  # k > 0: the k-th insertion seed of the same point, named ..._seed<k>
+    label: str = ""  # a variant of the point whose variables the name keys do not show, named ..._<label>
 
     @property
     def name(self) -> str:
         keys = NAME_KEYS.get(self.deck, ("sigma",))
         name = f"{self.deck[3:]}_" + "_".join(f"{key}{self.variables[key]:g}" for key in keys)
+        name += f"_{self.label}" if self.label else ""
         return f"{name}_seed{self.replicate}" if self.replicate else name
 
 
@@ -327,22 +329,41 @@ class CpuAccount:
         return max(children_cpu() - self.start, self.meter.seconds)
 
 
-def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist") -> None:
+def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist", lengthen=None) -> None:
     """Runs one job in folder/<job name> unless its result.json exists, then writes result.json:
     ``analyse(job, job_dir, wall_time) -> dict`` plus cpu_time_s (all invocations of the job) and
     resumed_at_rotate (it started from a settled bed of an earlier invocation). A stopped or failed
-    invocation adds its CPU time to the job's CPU_SEGMENTS and raises."""
+    invocation adds its CPU time to the job's CPU_SEGMENTS and raises.
+
+    ``lengthen(job, job_dir) -> Job | None``, if given, decides how long the job runs from what its folder
+    holds: the job to run next (the same one with more to simulate, continued from its latest
+    checkpoint), or None once it has run long enough. It is asked before each run and after it, so a
+    finished job that should run longer is reopened (its CPU and wall time carried over)."""
     job_dir = folder / job.name
     done = job_dir / "result.json"
-    if done.exists():
+    longer = lengthen(job, job_dir) if lengthen and done.exists() else None
+    if done.exists() and longer is None:
         print(f"{tag}: {job.name}: done, skipped")
         return
     job_dir.mkdir(parents=True, exist_ok=True)
+    wall_time = 0.0
+    if done.exists():  # reopened: it runs on from the end of its finished rotation
+        finished = json.loads(done.read_text())
+        with open(job_dir / CPU_SEGMENTS, "a") as segments:
+            segments.write(f"{finished['cpu_time_s']:.3f}\n")
+        wall_time = float(finished.get("wall_time_s", 0.0))
+        done.unlink()
     resumed = (job_dir / "settled.restart").exists()
     cpu = CpuAccount()
     print(f"{tag}: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
     try:
-        wall_time = run_deck(job, job_dir, np_ranks, cpu.meter)
+        current = lengthen(job, job_dir) if lengthen else job
+        while current is not None:
+            job = current
+            wall_time += run_deck(job, job_dir, np_ranks, cpu.meter)
+            current = lengthen(job, job_dir) if lengthen else None
+            if current is not None:
+                print(f"{tag}: {job.name}: runs on ({describe_length(job, current)})", flush=True)
         result = analyse(job, job_dir, wall_time)
     except BaseException:
         with open(job_dir / CPU_SEGMENTS, "a") as segments:
@@ -351,6 +372,12 @@ def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist"
     result.update(cpu_time_s=earlier_cpu(job_dir) + cpu.spent(), resumed_at_rotate=resumed)
     done.write_text(json.dumps(result, indent=2))
     print(f"{tag}: {job.name}: finished in {wall_time:.0f} s", flush=True)
+
+
+def describe_length(job: Job, longer: Job) -> str:
+    """The variables that differ between a job and its longer run, as ``name old -> new``."""
+    changed = [key for key in longer.variables if job.variables.get(key) != longer.variables[key]]
+    return ", ".join(f"{key} {job.variables.get(key)!s:.6} -> {longer.variables[key]!s:.6}" for key in changed)
 
 
 # ---------------------------------------------------------------- command line

@@ -29,10 +29,12 @@ class RunDescription:
     drum_radius: float | None = None  # m; enables C0, the wall-slip check and the flowing layer
 
 
-def _drum_analyses(frames: Sequence[Frame], run: RunDescription, axis: str, energy_window, notes: list) -> dict:
+def _drum_analyses(
+    frames: Sequence[Frame], run: RunDescription, axis: str, energy_window, notes: list, out: Path
+) -> dict:
     """C0 of the first frame (the settled bed, if taken at or before t0) and, over the steady frames
-    (the energy window), the wall-slip ratio and the mid-chord flowing layer; a part that cannot be
-    computed gives None and a note."""
+    (the energy window), the wall-slip ratio and the mid-chord flowing layer (its profile to
+    out/flowing_layer.csv); a part that cannot be computed gives None and a note."""
     keys = {"initial_packing_fraction": None, "initial_packing_box_m": None}
     first_time = frames[0].step * run.dt - run.t0
     if first_time > 1e-9 * max(run.dt, 1.0):
@@ -59,6 +61,7 @@ def _drum_analyses(frames: Sequence[Frame], run: RunDescription, axis: str, ener
     except ValueError as err:
         notes.append(f"flowing layer: {err}")
         return keys
+    layer.profile.to_csv(out / "flowing_layer.csv", index=False, float_format="%.8g")
     depths = {f"{threshold:g}": depth for threshold, depth in layer.depths.items()}
     for name, depth in [("zero velocity", layer.zero_velocity_depth), *depths.items()]:
         if math.isnan(depth):
@@ -91,7 +94,8 @@ def write_demo_report(
     fit_window: float | None = None,
     bootstrap_samples: int = BOOTSTRAP_SAMPLES,
 ) -> dict:
-    """Write lacey.csv, snapshots.png, energy.png, lacey.png and summary.json to ``out``.
+    """Write lacey.csv, snapshots.png, energy.csv, energy.png, lacey.png, flowing_layer.csv (with a drum
+    radius) and summary.json to ``out``.
 
     The files are written in that order; if the mixing-rate fit fails, the
     ValueError comes after the first three exist (for inspection).
@@ -116,6 +120,7 @@ def write_demo_report(
         drum_radius=run.drum_radius,
     )
     energies = KineticEnergy(frames, dt=run.dt, t0=run.t0).run().results
+    energies.to_csv(out / "energy.csv", index=False, float_format="%.10g")
     plot_energy(energies, out / "energy.png")
 
     mixing, fit, free_fit = mixing_rate_summary(
@@ -149,7 +154,7 @@ def write_demo_report(
     }
     if run.drum_radius is not None:
         summary["drum_radius_m"] = run.drum_radius
-        summary.update(_drum_analyses(frames, run, axis, energy_means["energy_window_s"], notes))
+        summary.update(_drum_analyses(frames, run, axis, energy_means["energy_window_s"], notes, out))
     summary.update(wall_time_s=run.wall_time, notes=notes)
     if not _finite_or_none(summary):
         raise ValueError(f"summary has non-finite values: {summary}")

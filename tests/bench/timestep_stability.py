@@ -36,6 +36,9 @@ import pandas as pd  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
+sys.path.insert(0, str(REPO))
+from postprocess.progress import read_progress  # noqa: E402
+
 COLLISION_DECK = REPO / "tests" / "decks" / "in.addon_oblique"
 BED_DECK = REPO / "inputs" / "in.packing"
 
@@ -192,11 +195,7 @@ def settling_bed(
             ),
             work,
         )
-    # thermo rows: step atoms ke_trans ke_rot cpu
-    thermo = [
-        line.split() for line in proc.stdout.splitlines() if re.match(r"^\s*\d+\s+\d+\s+\S+\s+\S+\s+\S+\s*$", line)
-    ]
-    values = np.array([[float(x) for x in line[1:4]] for line in thermo]) if thermo else np.zeros((0, 3))
+    values = read_progress(proc.stdout)[["atoms", "ke_trans", "ke_rot"]].to_numpy(dtype=float)
     inserted = INSERTED.search(proc.stdout)
     row["inserted"] = int(inserted.group(1)) if inserted else np.nan
     particle_mass = BED_MATERIAL["density"] * 4.0 / 3.0 * math.pi * R_EQ**3

@@ -135,7 +135,7 @@ def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts,
     whole, stopped = tmp_path / "whole", tmp_path / "stopped"
     liggghts(INPUTS / "in.drum_periodic", root=REPO, out=whole, model=model, **deck)
     checkpoints = sorted(whole.glob("rotating.*.restart"), key=checkpoint_step)
-    assert len(checkpoints) == 2
+    assert len(checkpoints) >= 3  # at least two inside the rotation, and one at its end
     shutil.copytree(whole, stopped)
     first = checkpoint_step(checkpoints[0])
     for later in [p for p in stopped.glob("rotating.*.restart") if checkpoint_step(p) > first] + [
@@ -151,6 +151,25 @@ def test_drum_continues_from_its_latest_checkpoint_as_if_never_stopped(liggghts,
     # instead, the add-on on the analytic drum was 6.9e-3 off 4 steps on.
     for frame in (frames[0], frames[-1]):
         assert largest_relative_difference(sorted_frame(frame), sorted_frame(stopped / frame.name)) <= 2e-6, frame.name
+
+
+def test_a_finished_rotation_run_longer_continues_from_its_end_as_one_long_run(liggghts, tmp_path):
+    """More revolutions for a finished job (what the study does until M stays above 0.9): `continue` with
+    the larger count goes on from the checkpoint at the end of the first rotation, and its last frame is
+    the one a single run of the larger count gives."""
+    deck = dict(TINY_DRUM, fill_time=0.12, checkpoint_every_s=0.01, drum_wall="primitive", **sigma_for("addon"))
+    short, extended, whole = tmp_path / "short", tmp_path / "extended", tmp_path / "whole"
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=short, model="addon", **dict(deck, revolutions=0.01))
+    shutil.copytree(short, extended)
+    end = max(checkpoint_step(p) for p in short.glob("rotating.*.restart"))
+    assert end == max(checkpoint_step(p) for p in short.glob("dump.*.txt")), "the rotation ends on a frame"
+    more = dict(deck, revolutions=0.02)
+    continued = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=extended, model="addon", start="continue", **more)
+    assert f"rotate: from step {end}" in continued.stdout
+    liggghts(INPUTS / "in.drum_periodic", root=REPO, out=whole, model="addon", **more)
+    last = max(whole.glob("dump.*.txt"), key=checkpoint_step)
+    assert checkpoint_step(last) > end
+    assert largest_relative_difference(sorted_frame(last), sorted_frame(extended / last.name)) <= 2e-6
 
 
 def test_drum_rejects_a_non_positive_checkpoint_interval(liggghts, tmp_path):

@@ -12,11 +12,13 @@ import time
 import pytest
 
 from conftest import LIGGGHTS, REPO, mpi_env
+from postprocess.progress import read_progress
 
 DECK = REPO / "inputs" / "in.drum_periodic"
 # 40 spheroids, dt 1.0255e-5 s: checkpoints every ceil(0.04 s / dt) = 3901 steps; 0.08 revolutions at 40 rpm
-# are ceil(0.12 s / dt) = 11702 steps, so chunks end at 3901, 7802 (the two checkpoints) and 11702. A chunk
-# takes about a second on one core: time to see the second one start and kill it.
+# are 0.12 s, rounded up to whole frames of ceil(0.01 s / dt) = 976 steps: 11712 steps. Chunks end at 3901,
+# 7802, 11703 and 11712, each with its checkpoint. A chunk takes about a second on one core: time to see the
+# second one start and kill it.
 DRUM = dict(
     model="stock",
     N=40,
@@ -32,7 +34,7 @@ DRUM = dict(
     dump_every_s=0.01,
     thermo_every=250,
 )
-FIRST, SECOND, FINAL = 3901, 7802, 11702
+FIRST, SECOND, THIRD, FINAL = 3901, 7802, 11703, 11712
 
 
 def command(out, **variables):
@@ -49,13 +51,9 @@ def run(out, **variables):
 
 
 def thermo_steps(text):
-    """Steps of the rotation's thermo lines: step, revolutions, progress (%), energies, cpu."""
-    return [
-        int(m[1])
-        for m in re.finditer(
-            r"^\s+(\d+)\s+[\d.e+-]+\s+[\d.e+-]+\s+[\d.e+-]+\s+[\d.e+-]+\s+[\d.e+-]+\s*$", text, re.MULTILINE
-        )
-    ]
+    """Steps of the rotation's progress lines (inputs/lib/progress.in)."""
+    table = read_progress(text)
+    return table.loc[table["stage"] == "rotate", "step"].tolist()
 
 
 def signal_job(leader, kill_signal):
@@ -111,16 +109,22 @@ def test_drum_killed_mid_chunk_continues_from_its_last_checkpoint(tmp_path, kill
 
     continued = run(out, start="continue")
     assert_continued_to_the_end(continued, out, FIRST)
-    assert checkpoint_steps(out) == [FIRST, SECOND]
+    assert checkpoint_steps(out) == [FIRST, SECOND, THIRD, FINAL]
 
 
 @pytest.fixture(scope="module")
 def finished_drum(tmp_path_factory):
-    """A whole rotation with its two checkpoints."""
+    """A rotation stopped after its second checkpoint: a whole one without the later checkpoints and their
+    records."""
     out = tmp_path_factory.mktemp("finished") / "out"
     proc = run(out)
     assert proc.returncode == 0, proc.stdout[-3000:]
-    assert checkpoint_steps(out) == [FIRST, SECOND]
+    assert checkpoint_steps(out) == [FIRST, SECOND, THIRD, FINAL]
+    for step in (THIRD, FINAL):
+        (out / f"rotating.{step}.restart").unlink()
+    records = out / "checkpoints.txt"
+    kept = [line for line in records.read_text().splitlines(True) if int(line.split()[0]) <= SECOND]
+    records.write_text("".join(kept))
     return out
 
 

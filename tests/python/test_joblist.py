@@ -10,6 +10,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -178,6 +179,41 @@ def test_a_job_keeps_the_cpu_time_of_every_invocation(tmp_path, monkeypatch):
     assert result["resumed_at_rotate"] is True and result["wall_time_s"] == 12.0
     joblist.run_job(job, tmp_path, 1, analyse=None)  # done: not run again
     assert len(calls) == 2
+
+
+def test_a_job_runs_on_until_lengthen_says_it_is_long_enough_and_reopens_when_it_asks_for_more(tmp_path, monkeypatch):
+    """lengthen sees the folder: here 'frames' holds the seconds simulated so far; the job wants 10 s, then
+    more in steps of 5 s until 25 s. A finished job is reopened when lengthen asks for more."""
+    base = jobs_abc()[0]
+    job_dir = tmp_path / base.name
+    ran = []
+
+    def deck(job_, job_dir_, np_ranks, meter):
+        ran.append(job_.variables["seconds"])
+        (job_dir_ / "frames").write_text(str(job_.variables["seconds"]))
+        return 100.0
+
+    target = {"seconds": 20.0}
+
+    def lengthen(job_, job_dir_):
+        done_s = float((job_dir_ / "frames").read_text()) if (job_dir_ / "frames").exists() else 0.0
+        if done_s >= max(10.0, target["seconds"]):
+            return None
+        wanted = 10.0 if done_s < 10.0 else min(done_s + 5.0, target["seconds"])
+        return replace(job_, variables=dict(job_.variables, seconds=wanted))
+
+    monkeypatch.setattr(joblist, "run_deck", deck)
+    analyse = lambda job_, dir_, wall: dict(seconds=job_.variables["seconds"], wall_time_s=wall)  # noqa: E731
+    joblist.run_job(base, tmp_path, 1, analyse, lengthen=lengthen)
+    result = json.loads((job_dir / "result.json").read_text())
+    assert ran == [10, 15, 20] and result["seconds"] == 20 and result["wall_time_s"] == 300.0
+    joblist.run_job(base, tmp_path, 1, analyse, lengthen=lengthen)  # long enough: skipped
+    assert ran == [10, 15, 20]
+    target["seconds"] = 25.0
+    joblist.run_job(base, tmp_path, 1, analyse, lengthen=lengthen)
+    result = json.loads((job_dir / "result.json").read_text())
+    assert ran == [10, 15, 20, 25] and result["seconds"] == 25 and result["wall_time_s"] == 400.0
+    assert result["cpu_time_s"] >= float((job_dir / joblist.CPU_SEGMENTS).read_text().split()[0])
 
 
 def own_children(command: str) -> list[int]:

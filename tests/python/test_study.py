@@ -11,6 +11,7 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "mk"))
 import ablation  # noqa: E402  (mk/ablation.py)
 import joblist  # noqa: E402  (mk/joblist.py)
+import repro  # noqa: E402  (mk/repro.py)
 import study  # noqa: E402  (mk/study.py)
 
 REPRO = study.jobs_for("repro")
@@ -18,12 +19,12 @@ REPRO = study.jobs_for("repro")
 
 def test_the_paper_fills_its_drum_to_8_to_21_percent_and_the_repro_drum_to_21():
     # 10000 spheres of r 2 mm: 3.351e-4 m^3; the drum D 200 mm, L 50 mm: 1.5708e-3 m^3
-    assert study.fill_level(10000, 0.20, 0.05) == pytest.approx(0.21333, rel=1e-4)
-    assert study.fill_level(10000, 0.32, 0.05) == pytest.approx(0.08333, rel=1e-4)
-    assert study.REPRO_N == 1000  # a tenth of the drum's volume: D 100 mm, L 20 mm
-    sweep = [job for claim in study.claims() if claim.study == "fill" for job in study.claim_jobs(claim)]
+    assert repro.fill_level(10000, 0.20, 0.05) == pytest.approx(0.21333, rel=1e-4)
+    assert repro.fill_level(10000, 0.32, 0.05) == pytest.approx(0.08333, rel=1e-4)
+    assert repro.REPRO_N == 1000  # a tenth of the drum's volume: D 100 mm, L 20 mm
+    sweep = [job for claim in repro.claims() if claim.study == "fill" for job in repro.claim_jobs(claim)]
     assert {job.variables["N"] for job in sweep} == {1000} and {job.variables["rpm"] for job in sweep} == {30}
-    fills = sorted({study.fill_level(job.variables["N"], job.variables["D"], job.variables["L"]) for job in sweep})
+    fills = sorted({repro.fill_level(job.variables["N"], job.variables["D"], job.variables["L"]) for job in sweep})
     assert fills == pytest.approx([0.08333, 0.10884, 0.14815, 0.17631, 0.21333], rel=1e-3), "the paper's 5 levels"
 
 
@@ -55,27 +56,27 @@ def test_every_repro_point_has_three_insertion_seeds():
     for point in points:
         seeds = {job.variables["seed"] for job in REPRO if job.name.startswith(point + "_seed")}
         assert len(seeds) == 3, point
-    assert len(points) == 37  # 2 validation + 28 drum points + 7 packing
+    assert len(points) == 38  # 2 validation + 28 drum points + 7 packing + spheres without rolling friction
 
 
 def test_each_claim_has_its_points_and_shares_runs_with_the_others():
-    claims = {claim.name: claim for claim in study.claims()}
+    claims = {claim.name: claim for claim in repro.claims()}
     names = {job.name for job in REPRO}
     for claim in claims.values():
-        assert {job.name for job in study.claim_jobs(claim)} <= names, claim.name
+        assert {job.name for job in repro.claim_jobs(claim)} <= names, claim.name
 
     def points(name):
         return {(p.deck, tuple(sorted(p.variables.items()))) for p in claims[name].points}
 
     assert points("rate_vs_sigma_prolate_rpm30") == points("energy_prolate_rpm30")
     assert points("spheroids_mix_faster") <= points("velocity_layers")
-    rpm = {job.variables["rpm"] for job in study.claim_jobs(claims["rate_vs_rpm_sigma3"])}
+    rpm = {job.variables["rpm"] for job in repro.claim_jobs(claims["rate_vs_rpm_sigma3"])}
     assert rpm == {20, 30, 40, 50}
     sigmas = {
         p.variables["sigma"] for side in ("prolate", "oblate") for p in claims[f"rate_vs_sigma_{side}_rpm50"].points
     }
     assert sigmas == {0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0}
-    validation = study.claim_jobs(claims["validation"])
+    validation = repro.claim_jobs(claims["validation"])
     assert {job.variables["rpm"] for job in validation} == {20, 40} and validation[0].deck == "in.drum_validation"
 
 
@@ -85,21 +86,21 @@ def test_the_cheapest_remaining_claim_comes_first(monkeypatch):
 
     cost = {1.0: 1.0, 2.0: 4.0, 3.0: 2.0, 4.0: 2.5}  # per run (3 seeds each)
     monkeypatch.setattr(joblist, "estimated_cpu_s", lambda job: cost[job.variables["sigma"]])
-    dear = study.Claim("dear", "packing", "", (packing(2.0), packing(1.0)))  # 15, then 12 once "cheap" ran
-    cheap = study.Claim("cheap", "packing", "", (packing(1.0),))  # 3
-    middle = study.Claim("middle", "packing", "", (packing(3.0), packing(4.0)))  # 13.5
-    order = study.priority_order([dear, middle, cheap])
+    dear = repro.Claim("dear", "packing", "", (packing(2.0), packing(1.0)))  # 15, then 12 once "cheap" ran
+    cheap = repro.Claim("cheap", "packing", "", (packing(1.0),))  # 3
+    middle = repro.Claim("middle", "packing", "", (packing(3.0), packing(4.0)))  # 13.5
+    order = repro.priority_order([dear, middle, cheap])
     assert [claim.name for claim, _ in order] == ["cheap", "dear", "middle"]
     assert [job.name for job in order[1][1]] == [f"packing_sigma2_seed{k}" for k in (1, 2, 3)], "shared runs once"
 
 
 def test_the_repro_list_completes_cheap_claims_first_and_costs_are_finite():
-    table = study.plan_table(REPRO, study.claims())
+    table = repro.plan_table(REPRO, repro.claims())
     assert table["cpu_h"].notna().all() and (table["cpu_h"] > 0).all()
     assert table["cumulative_cpu_h"].iloc[-1] == pytest.approx(table["cpu_h"].sum())
     done = [name for names in table["complete"] for name in names.split()]
-    assert sorted(done) == sorted(claim.name for claim in study.claims()), "each claim completes once"
-    assert done[0] == "rate_vs_rpm_sigma1", "spheres on atom_style sphere are the cheapest runs"
+    assert sorted(done) == sorted(claim.name for claim in repro.claims()), "each claim completes once"
+    assert done[:2] == ["rolling_friction", "rate_vs_rpm_sigma1"], "spheres on atom_style sphere are the cheapest"
     sphere = table[table["model"] == "sphere_addon"]
     assert sphere["cpu_h"].max() < table[table["model"] == "addon"]["cpu_h"].min()
 
@@ -131,7 +132,7 @@ def test_the_repro_slurm_array_runs_one_rank_per_job(tmp_path, monkeypatch, caps
 def test_plan_prints_the_order_and_the_total(tmp_path, capsys):
     study.main(["plan", "--scale", "repro", "-o", str(tmp_path / "plan.csv")])
     out = capsys.readouterr().out
-    total = study.plan_table(REPRO, study.claims())["cpu_h"].sum()
+    total = repro.plan_table(REPRO, repro.claims())["cpu_h"].sum()
     assert f"study: {len(REPRO)} jobs, {total:.0f} CPU hours estimated at np 1" in out
     assert (tmp_path / "plan.csv").read_text().startswith("index,name,study,model,N,D,rpm,sigma,E,seed,")
     assert math.isfinite(total)
