@@ -235,7 +235,7 @@ def ascii_stl_bytes(tris: np.ndarray, name: str) -> bytes:
     nrm[np.abs(nrm) < 1e-15] = 0.0
     out = io.StringIO()
     out.write(f"solid {name}\n")
-    for t, n in zip(tris, nrm):
+    for t, n in zip(tris, nrm, strict=True):
         out.write(f"facet normal {_fmt(n[0])} {_fmt(n[1])} {_fmt(n[2])}\n  outer loop\n")
         for v in t:
             out.write(f"    vertex {_fmt(v[0])} {_fmt(v[1])} {_fmt(v[2])}\n")
