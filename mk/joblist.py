@@ -20,6 +20,7 @@ import os
 import re
 import resource
 import shlex
+import signal
 import subprocess
 import sys
 import time
@@ -443,12 +444,24 @@ def dry_run(jobs: list, folder: Path, np_ranks: int) -> None:
         print(f"{job.name}: {state}")
 
 
+def stop_on_sigterm() -> None:
+    """SIGTERM (a batch system's time limit, `kill`) raises SystemExit like Ctrl-C raises
+    KeyboardInterrupt, so that the running job stops its mpirun and keeps its CPU time; by default
+    Python would die on the spot and leave the ranks running."""
+
+    def stop(signum, frame):
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
+
+
 def run_command(parser, args, jobs: list, folder: Path, run_one, tag: str, after_each=None, after_all=None) -> None:
     """The `run` (or its --dry-run) and `run-one` subcommands of a job list whose jobs go to folder."""
     chosen = selected_jobs(parser, jobs, args)
     if args.command == "run" and args.dry_run:
         dry_run(chosen, folder, args.np)
     else:
+        stop_on_sigterm()
         run_selected(chosen, folder, run_one, tag, after_each, after_all)
 
 

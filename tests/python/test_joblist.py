@@ -216,6 +216,27 @@ def test_a_job_runs_on_until_lengthen_says_it_is_long_enough_and_reopens_when_it
     assert result["cpu_time_s"] >= float((job_dir / joblist.CPU_SEGMENTS).read_text().split()[0])
 
 
+def test_sigterm_stops_a_job_list_as_ctrl_c_does(tmp_path, monkeypatch):
+    """A job list stopped by SIGTERM records the running job's CPU time, as for Ctrl-C (above)."""
+    job = jobs_abc()[0]
+
+    def deck(job_, job_dir_, np_ranks, meter):
+        burn_cpu(0.3)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return 1.0
+
+    monkeypatch.setattr(joblist, "run_deck", deck)
+    previous = signal.getsignal(signal.SIGTERM)
+    try:
+        joblist.stop_on_sigterm()
+        with pytest.raises(SystemExit) as stopped:
+            joblist.run_job(job, tmp_path, 1, analyse=lambda *args: {})
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert stopped.value.code == 128 + signal.SIGTERM
+    assert 0.25 <= float((tmp_path / job.name / joblist.CPU_SEGMENTS).read_text()) <= 2.0
+
+
 def own_children(command: str) -> list[int]:
     """Process ids of this process's children whose command is `command` (from /proc)."""
     found = []
