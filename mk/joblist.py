@@ -91,12 +91,12 @@ def check_variables(job: Job, passed: dict) -> None:
 
 # ---------------------------------------------------------------- cost estimate
 
-# CPU seconds per particle and time step, np 1, at E = 100 MPa (docs/decks.md, "Job lists"). addon: measured on
-# 1000 spheroids sigma 1.5 rotating in the 100 mm drum at 5 MPa (4.99e-6 s), times the ablation's per-step
-# cost of 100 MPa against 5 MPa (0.86: smaller overlaps, fewer contacts); sphere_addon: times the ablation's
-# per-step cost of atom_style sphere against the add-on's spheroids (0.062).
-ADDON_CPU_PER_PARTICLE_STEP = 4.99e-6 * 0.86
-CPU_PER_PARTICLE_STEP = {"addon": ADDON_CPU_PER_PARTICLE_STEP, "sphere_addon": 0.062 * ADDON_CPU_PER_PARTICLE_STEP}
+# CPU seconds per particle and time step at E = 100 MPa (docs/decks.md, "Job lists"). addon: measured on
+# 1000 spheroids sigma 1.5 rotating in the 100 mm drum at 5 MPa (4.99e-6 s, np 1), times the ablation's
+# per-step cost of 100 MPa against 5 MPa (0.86: smaller overlaps, fewer contacts). sphere_addon: measured on
+# the repro job drum_periodic_sigma1_rpm20_D0.1_seed1 (2737 CPU s at np 2 for 1000 spheres and 3.04e6 steps
+# of fill, settling and 10 s of rotation), 3.4 times the ablation's per-step ratio (0.062) applied to addon.
+CPU_PER_PARTICLE_STEP = {"addon": 4.99e-6 * 0.86, "sphere_addon": 9.0e-7}
 
 
 def job_values(job: Job) -> dict:

@@ -153,6 +153,8 @@ def results_table(folder: Path) -> pd.DataFrame:
     table = pd.DataFrame(rows)
     if len(table):
         table["point"] = table["name"].str.replace(r"_seed\d+$", "", regex=True)
+        if {"N", "D", "L"} <= set(table):  # also for results written before fill_level was a key
+            table["fill_level"] = repro.fill_level(table["N"], table["D"], table["L"])
     return table
 
 

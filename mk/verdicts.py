@@ -60,10 +60,11 @@ def evaluate_test(test, table: pd.DataFrame) -> dict:
         interval = difference_interval(a, b) if min(counts) >= 1 else None
     elif isinstance(test, Trend):
         rows = table[table["point"].isin([point.name for point in test.points])]
-        text = f"slope of {label} against {test.x}, {', '.join(point_label(p) for p in test.points)}"
+        text = f"slope of {label} against {test.x} over {len(test.points)} points from [{point_label(test.points[0])}]"
         counts = [len(_values(table, point, test.metric)) for point in test.points]
-        usable = rows.dropna(subset=[test.metric]) if test.metric in rows else rows.iloc[:0]
-        interval = slope_interval(usable[test.x], usable[test.metric]) if usable[test.x].nunique() >= 2 else None
+        usable = rows.dropna(subset=[test.metric, test.x]) if {test.metric, test.x} <= set(rows) else rows.iloc[:0]
+        distinct = usable[test.x].nunique() if test.x in usable else 0
+        interval = slope_interval(usable[test.x], usable[test.metric]) if distinct >= 2 else None
     else:
         raise TypeError(f"not a claim test: {test!r}")
     enough = min(counts) >= MIN_REPLICATES and interval is not None

@@ -100,9 +100,10 @@ def test_the_repro_list_completes_cheap_claims_first_and_costs_are_finite():
     assert table["cumulative_cpu_h"].iloc[-1] == pytest.approx(table["cpu_h"].sum())
     done = [name for names in table["complete"] for name in names.split()]
     assert sorted(done) == sorted(claim.name for claim in repro.claims()), "each claim completes once"
-    assert done[:2] == ["rolling_friction", "rate_vs_rpm_sigma1"], "spheres on atom_style sphere are the cheapest"
-    sphere = table[table["model"] == "sphere_addon"]
-    assert sphere["cpu_h"].max() < table[table["model"] == "addon"]["cpu_h"].min()
+    assert done[0] == "rolling_friction", "its two sphere points are the cheapest claim"
+    drums = table[table["name"].str.startswith("drum_periodic")]
+    sphere, spheroid = (drums[drums["model"] == model]["cpu_h"] for model in ("sphere_addon", "addon"))
+    assert sphere.max() < spheroid.min(), "a drum of spheres costs less than any drum of spheroids"
 
 
 @pytest.mark.parametrize("scale", ["demo", "paper", "repro"])
