@@ -273,14 +273,15 @@ def claim_jobs(claim: Claim) -> list[Job]:
 
 def priority_order(found: list[Claim]) -> list[tuple[Claim, list[Job]]]:
     """Each claim with the runs it adds, cheapest remaining claim first: repeatedly the claim whose runs not
-    yet listed cost least (joblist.estimated_cpu_s; ties: list order), its points in order, all seeds of a
-    point together. Shortest first makes the mean time until a claim is complete the least; a run that
-    several claims share is listed once, for the first."""
+    yet listed cost least (joblist.estimated_cpu_s; ties: list order), its runs seed by seed (the first
+    seed of every point, then the second, ...), so that each comparison has an estimate after one round
+    and an interval after two. Shortest first makes the mean time until a claim is complete the least; a
+    run that several claims share is listed once, for the first."""
     cost = {job.name: joblist.estimated_cpu_s(job) for claim in found for job in claim_jobs(claim)}
     listed, order, remaining = set(), [], list(found)
     while remaining:
         claim = min(remaining, key=lambda c: sum(cost[job.name] for job in claim_jobs(c) if job.name not in listed))
-        new = [job for job in claim_jobs(claim) if job.name not in listed]
+        new = sorted((job for job in claim_jobs(claim) if job.name not in listed), key=lambda job: job.replicate)
         listed.update(job.name for job in new)
         order.append((claim, new))
         remaining.remove(claim)

@@ -81,6 +81,8 @@ def evaluate_test(test, table: pd.DataFrame) -> dict:
 
 def evaluate_claim(claim: Claim, table: pd.DataFrame) -> dict:
     """The claim's row: its tests and their verdicts, the runs done, and the claim's verdict."""
+    if "point" not in table:  # no finished job
+        table = pd.DataFrame({"point": pd.Series(dtype=str)})
     tests = [evaluate_test(test, table) for test in claim.tests]
     needed = len(claim.points) * len(SEEDS)
     done = sum(min(len(table[table["point"] == point.name]), len(SEEDS)) for point in claim.points)

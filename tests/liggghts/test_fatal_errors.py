@@ -58,7 +58,7 @@ def test_error_one_on_rank_0_reaches_the_redirected_output_and_the_log(tmp_path)
 
 def test_error_one_on_rank_1_reaches_the_redirected_output(tmp_path):
     """Rank 1 has no log file: its message goes to its screen, flushed; rank 0's log holds everything up
-    to the command that failed (line-buffered; it was empty before)."""
+    to the command that failed (line-buffered)."""
     status, out, log = run_to_file(tmp_path, TWO_ATOMS, np=2, n=1.5)
     assert status != 0
     assert f"ERROR on proc 1: {REFUSED}" in out

@@ -92,6 +92,9 @@ def test_the_cheapest_remaining_claim_comes_first(monkeypatch):
     order = repro.priority_order([dear, middle, cheap])
     assert [claim.name for claim, _ in order] == ["cheap", "dear", "middle"]
     assert [job.name for job in order[1][1]] == [f"packing_sigma2_seed{k}" for k in (1, 2, 3)], "shared runs once"
+    assert [job.name for job in order[2][1]] == [f"packing_sigma{s}_seed{k}" for k in (1, 2, 3) for s in (3, 4)], (
+        "seed by seed"
+    )
 
 
 def test_the_repro_list_completes_cheap_claims_first_and_costs_are_finite():
