@@ -108,7 +108,12 @@ def test_aggregate_pools_the_seeds_of_each_point_and_writes_the_verdicts(tmp_pat
             folder.mkdir()
             result = dict(point.variables, name=folder.name, study="rpm", **{RATE: rate, "cpu_time_s": 3600.0})
             (folder / "result.json").write_text(json.dumps(result))
+    pd.DataFrame(dict(time=[0.0, 5.0, 10.0], lacey=[0.0, 0.7, 0.95])).to_csv(
+        tmp_path / f"{PROLATE.name}_seed1" / "lacey.csv", index=False
+    )
     study_analysis.aggregate(tmp_path, 0.1, [claim(repro.Difference(RATE, PROLATE, SPHERES))])
+    assert (tmp_path / "fig6_mixing_vs_rpm.png").stat().st_size > 0  # M(t) of sigma 3 and R_m against rpm
+    assert not (tmp_path / "fig3_validation_lacey.png").exists(), "no validation run, no figure"
     points = pd.read_csv(tmp_path / "points.csv").set_index("point")
     assert points.loc[PROLATE.name, f"{RATE}_mean"] == pytest.approx(0.31333, rel=1e-4)
     assert points.loc[SPHERES.name, f"{RATE}_n"] == 3
