@@ -1,8 +1,8 @@
 #!/bin/sh
 # The main job: a small periodic drum of sigma = 1.5 spheroids at the paper's fill
-# level (500 particles of r_eq = 2 mm fill 21.8 % of a 70 mm x 20 mm slice; the
-# paper fills 21.3 %), then its Lacey curve, mixing rate, snapshots and energies
-# in OUT (default results/demo).
+# level (360 particles of r_eq = 2 mm fill 21.3 % of a 60 mm x 20 mm slice, as the
+# paper's 10000 fill its 200 mm x 50 mm drum), then its Lacey curve, mixing rate,
+# snapshots and energies in OUT (default results/demo).
 #   mk/demo.sh [OUT] [-var NAME VALUE ...]   (env: NP ranks, MODEL, PYTHON)
 # Extra -var pairs come first, so they override the demo's defaults below.
 set -eu
@@ -13,7 +13,7 @@ model=${MODEL:-addon}
 python=${PYTHON:-.venv/bin/python}
 run="$out/run"
 # the drum diameter: the demo's, unless a -var D pair among the extra arguments changes it
-drum_diameter() { while [ $# -ge 3 ]; do [ "$1" = -var ] && [ "$2" = D ] && { echo "$3"; return; }; shift; done; echo 0.07; }
+drum_diameter() { while [ $# -ge 3 ]; do [ "$1" = -var ] && [ "$2" = D ] && { echo "$3"; return; }; shift; done; echo 0.06; }
 diameter=$(drum_diameter "$@")
 mkdir -p "$run"
 rm -f "$run"/dump.*.txt
@@ -22,7 +22,7 @@ echo "demo: $model model, $np MPI ranks; LIGGGHTS log in $run/log.liggghts"
 start=$(date +%s.%N)
 mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.liggghts" \
   "$@" -var out "$run" -var model "$model" \
-  -var N 500 -var sigma 1.5 -var D "$diameter" -var L 0.02 -var drum_wall primitive \
+  -var N 360 -var sigma 1.5 -var D "$diameter" -var L 0.02 -var drum_wall primitive \
   -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
   -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.txt" 2>&1 &
 liggghts_pid=$!

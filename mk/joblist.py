@@ -330,6 +330,16 @@ class CpuAccount:
         return max(children_cpu() - self.start, self.meter.seconds)
 
 
+PREVIOUS_RESULT = "result.previous.json"  # a reopened job's finished result, until its longer run finishes
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Written whole or not at all: a job list stopped mid-write leaves no result cut short."""
+    part = path.with_name(path.name + ".part")
+    part.write_text(json.dumps(data, indent=2))
+    os.replace(part, path)
+
+
 def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist", lengthen=None) -> None:
     """Runs one job in folder/<job name> unless its result.json exists, then writes result.json:
     ``analyse(job, job_dir, wall_time) -> dict`` plus cpu_time_s (all invocations of the job) and
@@ -339,46 +349,53 @@ def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist"
     ``lengthen(job, job_dir) -> Job | None``, if given, decides how long the job runs from what its folder
     holds: the job to run next (the same one with more to simulate, continued from its latest
     checkpoint), or None once it has run long enough. It is asked before each run and after it, so a
-    finished job that should run longer is reopened (its CPU and wall time carried over)."""
+    finished job that should run longer is reopened: its result moves to PREVIOUS_RESULT until the longer
+    run finishes, and its CPU and wall time carry over. ``analyse`` gets the job as listed, not the
+    lengthened one (a study fits every job over the same window)."""
     job_dir = folder / job.name
-    done = job_dir / "result.json"
+    done, previous = job_dir / "result.json", job_dir / PREVIOUS_RESULT
     longer = lengthen(job, job_dir) if lengthen and done.exists() else None
     if done.exists() and longer is None:
         print(f"{tag}: {job.name}: done, skipped")
         return
     job_dir.mkdir(parents=True, exist_ok=True)
-    wall_time = 0.0
-    if done.exists():  # reopened: it runs on from the end of its finished rotation
-        finished = json.loads(done.read_text())
-        with open(job_dir / CPU_SEGMENTS, "a") as segments:
-            segments.write(f"{finished['cpu_time_s']:.3f}\n")
-        wall_time = float(finished.get("wall_time_s", 0.0))
-        done.unlink()
-    resumed = (job_dir / "settled.restart").exists()
+    if done.exists():  # reopened: its CPU time so far is the finished total
+        (job_dir / CPU_SEGMENTS).write_text(f"{json.loads(done.read_text())['cpu_time_s']:.3f}\n")
+        os.replace(done, previous)
+    finished = json.loads(previous.read_text()) if previous.exists() else {}
+    wall_time = float(finished.get("wall_time_s", 0.0))
+    resumed = finished.get("resumed_at_rotate", (job_dir / "settled.restart").exists())
     cpu = CpuAccount()
     print(f"{tag}: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
     try:
         current = lengthen(job, job_dir) if lengthen else job
         while current is not None:
-            job = current
-            wall_time += run_deck(job, job_dir, np_ranks, cpu.meter)
-            current = lengthen(job, job_dir) if lengthen else None
-            if current is not None:
-                print(f"{tag}: {job.name}: runs on ({describe_length(job, current)})", flush=True)
+            wall_time += run_deck(current, job_dir, np_ranks, cpu.meter)
+            following = lengthen(job, job_dir) if lengthen else None
+            if following is not None and following == current:
+                raise RuntimeError(f"{job.name}: the run did not get the job further ({describe_length(job, current)})")
+            if following is not None:
+                print(f"{tag}: {job.name}: runs on ({describe_length(current, following)})", flush=True)
+            current = following
         result = analyse(job, job_dir, wall_time)
     except BaseException:
         with open(job_dir / CPU_SEGMENTS, "a") as segments:
             segments.write(f"{cpu.spent():.3f}\n")
         raise
     result.update(cpu_time_s=earlier_cpu(job_dir) + cpu.spent(), resumed_at_rotate=resumed)
-    done.write_text(json.dumps(result, indent=2))
+    write_json(done, result)
+    previous.unlink(missing_ok=True)
     print(f"{tag}: {job.name}: finished in {wall_time:.0f} s", flush=True)
 
 
 def describe_length(job: Job, longer: Job) -> str:
     """The variables that differ between a job and its longer run, as ``name old -> new``."""
     changed = [key for key in longer.variables if job.variables.get(key) != longer.variables[key]]
-    return ", ".join(f"{key} {job.variables.get(key)!s:.6} -> {longer.variables[key]!s:.6}" for key in changed)
+
+    def shown(value):
+        return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+    return ", ".join(f"{key} {shown(job.variables.get(key))} -> {shown(longer.variables[key])}" for key in changed)
 
 
 # ---------------------------------------------------------------- command line

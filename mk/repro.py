@@ -135,9 +135,16 @@ def packing_point(sigma: float) -> Job:
 
 
 def peak(metric: str, points: tuple, at: float) -> tuple:
-    """The point of sigma `at` exceeds each other point."""
-    top = next(point for point in points if point.variables["sigma"] == at)
-    return tuple(Difference(metric, top, point) for point in points if point is not top)
+    """The shape of Fig. 8 on one side of the sphere (points: the sphere first): the point of sigma `at`
+    exceeds each other point, every spheroid exceeds the sphere, and beyond the peak the metric falls
+    away from it (of two points past the peak, the nearer one is larger)."""
+    sigma = {point: point.variables["sigma"] for point in points}
+    top, sphere = next(p for p in points if sigma[p] == at), points[0]
+    tests = [Difference(metric, top, point) for point in points if point is not top]
+    tests += [Difference(metric, point, sphere) for point in points if point not in (top, sphere)]
+    beyond = sorted((p for p in points if abs(sigma[p] - 1) > abs(at - 1)), key=lambda p: abs(sigma[p] - 1))
+    tests += [Difference(metric, near, far) for near, far in zip(beyond, beyond[1:], strict=False)]
+    return tuple(tests)
 
 
 def rolling_point(mu_r: float) -> Job:
@@ -179,18 +186,19 @@ def claims() -> list[Claim]:
                 (Trend(rate, "rpm", points),),
             )
         )
-    spheres, oblate, prolate = (drum_point(sigma, 30) for sigma in (1.0, 0.5, 3.0))
+    at_rpm = {rpm: [drum_point(sigma, rpm) for sigma in (1.0, 0.5, 3.0)] for rpm in rpms}
     found.append(
         Claim(
             "spheroids_mix_faster",
             "rpm",
-            "Fig. 6c: at 30 rpm, spheroids (0.5, 3) mix faster than spheres",
-            (spheres, oblate, prolate),
-            (Difference(rate, oblate, spheres), Difference(rate, prolate, spheres)),
+            "Fig. 6c: at each speed (20-50 rpm), spheroids (0.5, 3) mix faster than spheres",
+            tuple(point for points in at_rpm.values() for point in points),
+            tuple(Difference(rate, other, points[0]) for points in at_rpm.values() for other in points[1:]),
         )
     )
-    for sigma in (1.0, 1.5):
-        points = tuple(drum_point(sigma, 30, d) for d in diameters)
+    at_fill = {d: [drum_point(sigma, 30, d) for sigma in (1.0, 1.5)] for d in diameters}
+    for k, sigma in enumerate((1.0, 1.5)):
+        points = tuple(pair[k] for pair in at_fill.values())
         found.append(
             Claim(
                 f"rate_vs_fill_sigma{sigma:g}",
@@ -200,6 +208,15 @@ def claims() -> list[Claim]:
                 (Trend(rate, "fill_level", points, sign=-1),),
             )
         )
+    found.append(
+        Claim(
+            "fill_spheroids_mix_faster",
+            "fill",
+            "Fig. 7: at each fill level, spheroids (1.5) mix faster than spheres (30 rpm)",
+            tuple(point for pair in at_fill.values() for point in pair),
+            tuple(Difference(rate, spheroid, sphere) for sphere, spheroid in at_fill.values()),
+        )
+    )
     for rpm in (30, 50):
         for side, sigmas in sides.items():
             points = tuple(drum_point(sigma, rpm) for sigma in sigmas)
@@ -229,9 +246,20 @@ def claims() -> list[Claim]:
             Claim(
                 f"packing_{side}",
                 "packing",
-                f"Fig. 8b: the packing fraction {peak_text[side]}",
+                f"Fig. 8b: the packing fraction {peak_text[side]} (poured bed, periodic box)",
                 points,
                 peak("packing", points, peaks[side]),
+            )
+        )
+        # the paper's Fig. 8b is C0, the settled drum bed before rotation: the 30 rpm drum jobs have it
+        points = tuple(drum_point(sigma, 30) for sigma in sigmas)
+        found.append(
+            Claim(
+                f"initial_packing_{side}",
+                "packing",
+                f"Fig. 8b: C0, the settled drum bed's packing fraction, {peak_text[side]}",
+                points,
+                peak("initial_packing_fraction", points, peaks[side]),
             )
         )
     layers = {rpm: [drum_point(sigma, rpm) for sigma in (1.0, 0.5, 3.0)] for rpm in (30, 50)}
@@ -242,9 +270,15 @@ def claims() -> list[Claim]:
         Claim(
             "velocity_layers",
             "velocity",
-            "Fig. 9: the flowing layer is deeper for spheroids (0.5, 3) than for spheres, and at higher rpm",
+            "Fig. 9: the flowing layer is deeper and its surface faster for spheroids (0.5, 3) than for "
+            "spheres, and deeper at higher rpm",
             tuple(point for points in layers.values() for point in points),
             tuple(Difference(depth, other, points[0]) for points in layers.values() for other in points[1:])
+            + tuple(
+                Difference("surface_speed_m_per_s", other, points[0])
+                for points in layers.values()
+                for other in points[1:]
+            )
             + tuple(Trend(depth, "rpm", (layers[30][k], layers[50][k])) for k in range(3)),
         )
     )

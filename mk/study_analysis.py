@@ -79,14 +79,24 @@ def held_mixed(curve: pd.DataFrame) -> bool:
     return end >= HOLD_S and bool((curve.loc[curve["time"] >= end - HOLD_S - 1e-9, "lacey"] >= MIXED).all())
 
 
+def last_checkpoint_s(job_dir: Path) -> float:
+    """Seconds of rotation of a drum job's newest checkpoint (0 without one)."""
+    steps = [int(path.name.split(".")[1]) for path in job_dir.glob("rotating.*.restart")]
+    return max(steps) * run_dt(job_dir) if steps and (job_dir / "run_info.txt").exists() else 0.0
+
+
 def run_until_mixed(job: Job, job_dir: Path) -> Job | None:
     """joblist.run_job's lengthen hook: the drum job to run next, or None once it has run long enough: its
-    own rotation first, then EXTEND_S more at a time until held_mixed or MAX_ROTATION_S. Other jobs run
-    once (until their result exists)."""
+    own rotation first, then EXTEND_S more at a time until held_mixed or MAX_ROTATION_S. A finished job
+    whose frames are gone is left as it is. Other jobs run once (until their result exists)."""
+    finished = (job_dir / "result.json").exists()
     if job.deck not in DRUM_DECKS:
-        return None if (job_dir / "result.json").exists() or (job_dir / "bed.txt").exists() else job
+        return None if finished or (job_dir / "bed.txt").exists() else job
     curve = lacey_curve(job_dir)
-    end = float(curve["time"].max()) if len(curve) else 0.0
+    if finished and curve.empty:
+        return None
+    # never less than the newest checkpoint, which `continue` starts from
+    end = max(float(curve["time"].max()) if len(curve) else 0.0, last_checkpoint_s(job_dir))
     if end < rotation_s(job.variables) - 1e-9:
         return job
     if held_mixed(curve) or end >= MAX_ROTATION_S - 1e-9:
@@ -148,13 +158,23 @@ def analyse(job: Job, job_dir: Path, wall_time: float, fit_window: float | None)
 
 
 def results_table(folder: Path) -> pd.DataFrame:
-    """Every finished job of a scale folder, one row each, with its point (the name without _seed<k>)."""
-    rows = [json.loads(path.read_text()) for path in sorted(folder.glob("*/result.json"))]
+    """Every finished job of a scale folder, one row each (a reopened job's earlier result while it runs
+    on), with its point (the name without _seed<k>)."""
+    rows = []
+    for job_dir in sorted(path for path in folder.glob("*") if path.is_dir()):
+        for name in ("result.json", joblist.PREVIOUS_RESULT):
+            if (job_dir / name).exists():
+                try:
+                    rows.append(json.loads((job_dir / name).read_text()))
+                except (OSError, json.JSONDecodeError) as err:
+                    print(f"study: {job_dir / name} is unreadable ({err}); left out", flush=True)
+                break
     table = pd.DataFrame(rows)
     if len(table):
         table["point"] = table["name"].str.replace(r"_seed\d+$", "", regex=True)
         if {"N", "D", "L"} <= set(table):  # also for results written before fill_level was a key
-            table["fill_level"] = repro.fill_level(table["N"], table["D"], table["L"])
+            recomputed = repro.fill_level(table["N"], table["D"], table["L"])
+            table["fill_level"] = recomputed.fillna(table["fill_level"]) if "fill_level" in table else recomputed
     return table
 
 

@@ -69,6 +69,9 @@ def _save(fig, drawn: bool, path: Path, written: list) -> None:
 
 def write_figures(folder: Path, table: pd.DataFrame, points: pd.DataFrame, base_d: float) -> list[Path]:
     written: list[Path] = []
+    # a scale whose finished jobs are all of one kind (packing beds only, say) lacks the others' columns
+    table = table.reindex(columns=table.columns.union(["D", "rpm", "sigma", "mu_r", "study"], sort=False))
+    points = points.reindex(columns=points.columns.union(["D", "rpm", "sigma", "study"], sort=False))
     drums = table[table["study"].isin(["rpm", "fill", "sigma", "energy", "velocity", "rolling"])]
     base = drums[(drums["D"] == base_d) & (drums.get("mu_r", pd.Series(0.01, index=drums.index)).fillna(0.01) == 0.01)]
     pooled_base = points[points["point"].isin(base["point"])]
@@ -118,12 +121,15 @@ def write_figures(folder: Path, table: pd.DataFrame, points: pd.DataFrame, base_
         ax.invert_yaxis()
     _save(fig, drawn, folder / "fig9_velocity_profiles.png", written)
 
-    fig, axes = _figure(3)  # Fig. 10: E_t and E_r against time
+    fig = Figure(figsize=(15.0, 7.0), layout="constrained")  # Fig. 10: E_t (top) and E_r against time
+    FigureCanvasAgg(fig)
     drawn = False
-    for ax, sigma in zip(axes, (0.5, 1.0, 3.0), strict=True):
-        runs = base[(base["sigma"] == sigma) & base["rpm"].isin([30, 50])]
-        drawn |= _curves(ax, folder, runs, "energy.csv", "time", "translational", "rpm")
-        ax.set(title=f"σ = {sigma:g}: E_t", xlabel="t (s)", ylabel="E_t (J)")
+    grid = fig.subplots(2, 3)
+    for row, (energy, symbol) in zip(grid, [("translational", "E_t"), ("rotational", "E_r")], strict=True):
+        for ax, sigma in zip(row, (0.5, 1.0, 3.0), strict=True):
+            runs = base[(base["sigma"] == sigma) & base["rpm"].isin([30, 50])]
+            drawn |= _curves(ax, folder, runs, "energy.csv", "time", energy, "rpm")
+            ax.set(title=f"σ = {sigma:g}: {symbol}", xlabel="t (s)", ylabel=f"{symbol} (J)")
     _save(fig, drawn, folder / "fig10_energy_curves.png", written)
 
     fig, axes = _figure(2)  # Fig. 11: mean E_t and E_r against sigma at 30 and 50 rpm

@@ -26,6 +26,8 @@ METRIC_LABELS = {
     "mean_translational_energy_J": "E_t (J)",
     "mean_rotational_energy_J": "E_r (J)",
     "packing": "packing fraction",
+    "initial_packing_fraction": "C0",
+    "surface_speed_m_per_s": "surface speed (m/s)",
     "zero_velocity_depth_m": "flowing-layer depth (m)",
     "flowing_layer_angle_deg": "angle of repose (deg)",
 }
@@ -89,7 +91,12 @@ def evaluate_claim(claim: Claim, table: pd.DataFrame) -> dict:
     if claim.no_verdict:
         verdict = f"no verdict: {claim.no_verdict}"
     elif not tests or any(test["verdict"] is None for test in tests):
-        verdict = f"none yet: {done} of {needed} runs finished"
+        missing = [test["text"] for test in tests if test["verdict"] is None]
+        verdict = (
+            f"none yet: {done} of {needed} runs finished"
+            if done < needed
+            else f"no verdict: fewer than {MIN_REPLICATES} runs with a value for {'; '.join(missing)}"
+        )
     else:
         verdict = combined_verdict([test["verdict"] for test in tests])
     return dict(

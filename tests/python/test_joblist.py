@@ -203,7 +203,11 @@ def test_a_job_runs_on_until_lengthen_says_it_is_long_enough_and_reopens_when_it
         return replace(job_, variables=dict(job_.variables, seconds=wanted))
 
     monkeypatch.setattr(joblist, "run_deck", deck)
-    analyse = lambda job_, dir_, wall: dict(seconds=job_.variables["seconds"], wall_time_s=wall)  # noqa: E731
+
+    def analyse(job_, dir_, wall):
+        assert job_ == base, "analyse gets the job as listed"
+        return dict(seconds=float((dir_ / "frames").read_text()), wall_time_s=wall)
+
     joblist.run_job(base, tmp_path, 1, analyse, lengthen=lengthen)
     result = json.loads((job_dir / "result.json").read_text())
     assert ran == [10, 15, 20] and result["seconds"] == 20 and result["wall_time_s"] == 300.0
@@ -213,7 +217,16 @@ def test_a_job_runs_on_until_lengthen_says_it_is_long_enough_and_reopens_when_it
     joblist.run_job(base, tmp_path, 1, analyse, lengthen=lengthen)
     result = json.loads((job_dir / "result.json").read_text())
     assert ran == [10, 15, 20, 25] and result["seconds"] == 25 and result["wall_time_s"] == 400.0
-    assert result["cpu_time_s"] >= float((job_dir / joblist.CPU_SEGMENTS).read_text().split()[0])
+    assert not (job_dir / joblist.PREVIOUS_RESULT).exists()
+    finished_cpu = float((job_dir / joblist.CPU_SEGMENTS).read_text())  # the reopened job's total, once
+    assert 0.0 <= result["cpu_time_s"] - finished_cpu < 1.0
+
+
+def test_a_run_that_gets_a_job_no_further_is_an_error_not_a_loop(tmp_path, monkeypatch):
+    base = jobs_abc()[0]
+    monkeypatch.setattr(joblist, "run_deck", lambda *args: 1.0)
+    with pytest.raises(RuntimeError, match="did not get the job further"):
+        joblist.run_job(base, tmp_path, 1, lambda *args: {}, lengthen=lambda job_, dir_: job_)
 
 
 def test_sigterm_stops_a_job_list_as_ctrl_c_does(tmp_path, monkeypatch):

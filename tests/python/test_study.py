@@ -69,7 +69,10 @@ def test_each_claim_has_its_points_and_shares_runs_with_the_others():
         return {(p.deck, tuple(sorted(p.variables.items()))) for p in claims[name].points}
 
     assert points("rate_vs_sigma_prolate_rpm30") == points("energy_prolate_rpm30")
-    assert points("spheroids_mix_faster") <= points("velocity_layers")
+    assert points("velocity_layers") <= points("spheroids_mix_faster")
+    rpm_sweeps = set().union(*(points(f"rate_vs_rpm_sigma{sigma}") for sigma in ("1", "0.5", "3")))
+    assert points("spheroids_mix_faster") == rpm_sweeps, "spheroids against spheres at every rpm of the sweeps"
+    assert points("initial_packing_prolate") <= points("rate_vs_sigma_prolate_rpm30"), "C0 from the drum jobs"
     rpm = {job.variables["rpm"] for job in repro.claim_jobs(claims["rate_vs_rpm_sigma3"])}
     assert rpm == {20, 30, 40, 50}
     sigmas = {
