@@ -234,8 +234,9 @@ def probe_checkpoint(job: AblationJob, job_dir: Path) -> Path | None:
 
 
 def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROBE_STEPS) -> float:
-    """Loop wall seconds per simulated second of rotation (so that dt counts), timed over `steps` np-1
-    steps continued from the job's probe checkpoint in the empty folder `scratch`."""
+    """Loop wall seconds per simulated second of rotation (so that dt counts), timed over the np-1 steps
+    continued from the job's probe checkpoint in the empty folder `scratch`: `steps`, and up to one
+    frame interval more (the deck ends a rotation on a dumped step)."""
     checkpoint = probe_checkpoint(job, job_dir)
     if checkpoint is None:
         raise ValueError(f"{job.name}: no rotating.*.restart checkpoint in {job_dir} to probe")

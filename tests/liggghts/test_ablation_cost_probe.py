@@ -2,6 +2,7 @@
 checkpoint every 0.01 s): it times exactly the steps asked for, continued from the checkpoint nearest the
 middle of the rotation, and leaves the job's folder as it was."""
 
+import math
 import sys
 from dataclasses import replace
 
@@ -11,6 +12,7 @@ from conftest import REPO
 
 sys.path.insert(0, str(REPO / "mk"))
 import ablation  # noqa: E402  (mk/ablation.py)
+from ablation import checkpoint_step  # noqa: E402
 
 
 def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_path):
@@ -32,7 +34,7 @@ def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_pat
     dt = ablation.joblist.run_dt(job_dir)
     checkpoint = ablation.probe_checkpoint(job, job_dir)
     middle = 0.5 * 0.03 * 60 / 40 / dt
-    assert len(list(job_dir.glob("rotating.*.restart"))) == 4
+    assert len(list(job_dir.glob("rotating.*.restart"))) == 5  # every 0.01 s of the 0.045 s, and the end
     assert abs(int(checkpoint.name.split(".")[1]) - middle) < 0.01 / dt / 2
 
     scratch = tmp_path / "scratch"
@@ -40,7 +42,12 @@ def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_pat
     log = (scratch / "log.liggghts").read_text()
     assert f"rotate: from step {checkpoint.name.split('.')[1]}" in log and "fill:" not in log
     runs = ablation.rotate_runs(scratch / "log.liggghts")
-    assert sum(steps for _, steps in runs) == 200
-    assert cost == pytest.approx(sum(seconds for seconds, _ in runs) / (200 * dt))  # loop s per simulated s
-    assert [path.name for path in scratch.glob("rotating.*.restart")] == [checkpoint.name], "no checkpoint of its own"
+    ran = sum(steps for _, steps in runs)
+    frame = math.ceil(tiny["dump_every_s"] / dt)
+    assert 200 <= ran < 200 + frame, "the steps asked for, rounded up to the next dumped step"
+    assert cost == pytest.approx(sum(seconds for seconds, _ in runs) / (ran * dt))  # loop s per simulated s
+    end = checkpoint_step(checkpoint) + ran
+    assert sorted(path.name for path in scratch.glob("rotating.*.restart")) == sorted(
+        [checkpoint.name, f"rotating.{end}.restart"]
+    ), "its own checkpoint only at its end"
     assert sorted(path.name for path in job_dir.iterdir()) == before
