@@ -47,20 +47,17 @@ import json
 import os
 import re
 import shutil
-import sys
 import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import joblist  # noqa: E402  (mk/joblist.py: running, resuming and selecting jobs)
-import study  # noqa: E402  (mk/study.py: analyse, R_m)
-from postprocess.energy import KineticEnergy  # noqa: E402
-from postprocess.mixing_rate import MixingRateFit  # noqa: E402
-from postprocess.readers import read_frames  # noqa: E402
-from postprocess.repose import ReposeAngle, mean_ci95  # noqa: E402
+from mk import joblist, study
+from postprocess.energy import KineticEnergy
+from postprocess.mixing_rate import MixingRateFit
+from postprocess.readers import read_frames
+from postprocess.repose import ReposeAngle, mean_ci95
 
 REPO = joblist.REPO
 RESULTS = REPO / "results" / "ablation"

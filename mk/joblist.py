@@ -14,6 +14,7 @@ array with one task per job.
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import math
 import os
@@ -42,9 +43,13 @@ class Job:
     variables: dict = field(hash=False)  # -var values
     replicate: int = 0  # k > 0: the k-th insertion seed of the same point, named ..._seed<k>
     label: str = ""  # a variant of the point whose variables the name keys do not show, named ..._<label>
+    point: str = ""  # the point's name, if not made from the deck and its variables
+    bed: str = ""  # drum decks: the folder (beside the job's) of a settled bed that several jobs rotate
 
     @property
     def name(self) -> str:
+        if self.point:
+            return f"{self.point}_seed{self.replicate}" if self.replicate else self.point
         keys = NAME_KEYS.get(self.deck, ("sigma",))
         name = f"{self.deck[3:]}_" + "_".join(f"{key}{self.variables[key]:g}" for key in keys)
         name += f"_{self.label}" if self.label else ""
@@ -148,12 +153,21 @@ def mpi_env() -> dict:
     return env
 
 
-def resume_point(job_dir: Path) -> str:
+def resume_point(job_dir: Path, bed_dir: Path | None = None) -> str:
     """The drum deck's `start` for a job folder: ``continue`` from the latest rotating.*.restart checkpoint,
-    else ``rotate`` from settled.restart, else ``fill``."""
+    else ``rotate`` from the bed's settled.restart, else ``settle`` from its filled.restart, else ``fill``.
+    The bed is in bed_dir if given, else in the job folder."""
+    bed_dir = bed_dir or job_dir
     if any(job_dir.glob("rotating.*.restart")):
         return "continue"
-    return "rotate" if (job_dir / "settled.restart").exists() else "fill"
+    if (bed_dir / "settled.restart").exists():
+        return "rotate"
+    return "settle" if (bed_dir / "filled.restart").exists() else "fill"
+
+
+def bed_dir(job: Job, job_dir: Path) -> Path | None:
+    """The folder of the job's shared bed (beside its own), or None when the job makes its own."""
+    return job_dir.parent / job.bed if job.bed else None
 
 
 def clear_stale_frames(job_dir: Path, start: str) -> None:
@@ -198,38 +212,62 @@ def make_mesh(job: Job, mesh: Path) -> None:
         )
 
 
-def deck_command(job: Job, job_dir: Path, np_ranks: int) -> list[str]:
+LIGGGHTS = REPO / "build" / "liggghts"
+
+
+def deck_command(job: Job, job_dir: Path, np_ranks: int, binary: Path = LIGGGHTS, bed_only: bool = False) -> list[str]:
     """The mpirun command of a job in job_dir, resuming where the folder stands; a ValueError for a
-    variable the deck does not declare. Changes nothing on disk."""
+    variable the deck does not declare. Changes nothing on disk. bed_only: the run that fills and
+    settles the job's shared bed (in its bed folder) and stops."""
     variables = dict(job.variables, root=REPO, out=job_dir)
     if needs_mesh(job):
         variables["mesh"] = mesh_path(job, job_dir)
-    if job.deck in DRUM_DECKS:
-        variables["start"] = resume_point(job_dir)
+    shared = bed_dir(job, job_dir)
+    if shared is not None:
+        variables["bed"] = shared
+    if bed_only:
+        variables.update(out=shared, start=resume_point(shared), stop_after="settle")
+        variables.pop("bed")
+    elif job.deck in DRUM_DECKS:
+        variables["start"] = resume_point(job_dir, shared)
     check_variables(job, variables)
+    log = (shared if bed_only else job_dir) / "log.liggghts"
     command = [
         "mpirun",
         "-np",
         str(np_ranks),
-        str(REPO / "build" / "liggghts"),
+        str(binary),
         "-in",
         str(DECKS / job.deck),
         "-log",
-        str(job_dir / "log.liggghts"),
+        str(log),
     ]
     for key, value in variables.items():
         command += ["-var", key, str(value)]
     return command
 
 
-def run_deck(job: Job, job_dir: Path, np_ranks: int, cpu_meter: TreeCpuMeter | None = None) -> float:
-    """Runs the job's deck in job_dir (which must exist) from where the folder stands; its wall seconds."""
-    command = deck_command(job, job_dir, np_ranks)
+def run_deck(
+    job: Job, job_dir: Path, np_ranks: int, cpu_meter: TreeCpuMeter | None = None, binary: Path = LIGGGHTS
+) -> float:
+    """Runs the job's deck in job_dir (which must exist) from where the folder stands; its wall seconds.
+    A job with a shared bed that is not settled yet first fills and settles it in the bed's folder (under
+    a lock, so that two job lists never make the same bed at once)."""
+    start = time.monotonic()
+    shared = bed_dir(job, job_dir)
+    if shared is not None:
+        shared.mkdir(parents=True, exist_ok=True)
+        with open(shared / ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            if not (shared / "settled.restart").exists():
+                run_sampled(
+                    deck_command(job, job_dir, np_ranks, binary, bed_only=True), shared / "screen.txt", cpu_meter
+                )
+    command = deck_command(job, job_dir, np_ranks, binary)
     if needs_mesh(job):
         make_mesh(job, mesh_path(job, job_dir))
     if job.deck in DRUM_DECKS:
-        clear_stale_frames(job_dir, resume_point(job_dir))
-    start = time.monotonic()
+        clear_stale_frames(job_dir, resume_point(job_dir, shared))
     run_sampled(command, job_dir / "screen.txt", cpu_meter)
     return time.monotonic() - start
 
@@ -340,7 +378,9 @@ def write_json(path: Path, data: dict) -> None:
     os.replace(part, path)
 
 
-def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist", lengthen=None) -> None:
+def run_job(
+    job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist", lengthen=None, binary: Path = LIGGGHTS
+) -> None:
     """Runs one job in folder/<job name> unless its result.json exists, then writes result.json:
     ``analyse(job, job_dir, wall_time) -> dict`` plus cpu_time_s (all invocations of the job) and
     resumed_at_rotate (it started from a settled bed of an earlier invocation). A stopped or failed
@@ -370,7 +410,7 @@ def run_job(job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist"
     try:
         current = lengthen(job, job_dir) if lengthen else job
         while current is not None:
-            wall_time += run_deck(current, job_dir, np_ranks, cpu.meter)
+            wall_time += run_deck(current, job_dir, np_ranks, cpu.meter, binary)
             following = lengthen(job, job_dir) if lengthen else None
             if following is not None and following == current:
                 raise RuntimeError(f"{job.name}: the run did not get the job further ({describe_length(job, current)})")

@@ -25,16 +25,11 @@ results/study/<scale>/.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import joblist  # noqa: E402  (mk/joblist.py)
-import study_analysis  # noqa: E402  (mk/study_analysis.py)
-from joblist import REPO, Job  # noqa: E402
-from repro import PAPER_DIAMETERS, REPRO_SCALE, claims, print_plan, priority_order  # noqa: E402
-
-sys.path.insert(0, str(REPO))
+from mk import joblist, study_analysis
+from mk.joblist import REPO, Job
+from mk.repro_claims import PAPER_DIAMETERS, REPRO_SCALE, claims, print_plan, priority_order
 
 SIGMAS = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]
 RPMS = (20, 30, 40, 50)

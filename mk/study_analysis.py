@@ -12,26 +12,19 @@ stayed at or above MIXED for the last HOLD_S, up to MAX_ROTATION_S (run_until_mi
 from __future__ import annotations
 
 import json
-import sys
 from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import joblist  # noqa: E402
-import repro  # noqa: E402
-import study_figures  # noqa: E402
-import verdicts  # noqa: E402
-from joblist import DRUM_DECKS, Job, run_dt  # noqa: E402
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from postprocess.geometry import default_cell_size  # noqa: E402
-from postprocess.lacey import LaceyIndex  # noqa: E402
-from postprocess.packing import PackingFraction  # noqa: E402
-from postprocess.readers import read_frames  # noqa: E402
-from postprocess.replicates import pool  # noqa: E402
-from postprocess.report import RunDescription, write_demo_report  # noqa: E402
+from mk import joblist, repro_claims as repro, study_figures, verdicts
+from mk.joblist import DRUM_DECKS, Job, run_dt
+from postprocess.geometry import default_cell_size
+from postprocess.lacey import LaceyIndex
+from postprocess.packing import PackingFraction
+from postprocess.readers import read_frames
+from postprocess.replicates import pool
+from postprocess.report import RunDescription, write_demo_report
 
 MIXED = 0.9
 HOLD_S = 2.0  # s of rotation the Lacey index must have stayed at or above MIXED

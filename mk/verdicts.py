@@ -9,16 +9,11 @@ verdict yet.
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import pandas as pd
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from postprocess.replicates import combined_verdict, difference_interval, slope_interval  # noqa: E402
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from repro import PAPER_DIAMETERS, REPRO_SCALE, SEEDS, Claim, Difference, Trend  # noqa: E402
+from mk.repro_claims import PAPER_DIAMETERS, REPRO_SCALE, SEEDS, Claim, Difference, Trend
+from postprocess.replicates import combined_verdict, difference_interval, slope_interval
 
 BASE_D = PAPER_DIAMETERS[0] * REPRO_SCALE["diameter_factor"]
 METRIC_LABELS = {

@@ -3,16 +3,12 @@ checkpoint every 0.01 s): it times exactly the steps asked for, continued from t
 middle of the rotation, and leaves the job's folder as it was."""
 
 import math
-import sys
 from dataclasses import replace
 
 import pytest
 
-from conftest import REPO
-
-sys.path.insert(0, str(REPO / "mk"))
-import ablation  # noqa: E402  (mk/ablation.py)
-from ablation import checkpoint_step  # noqa: E402
+from mk import ablation
+from mk.ablation import checkpoint_step
 
 
 def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_path):

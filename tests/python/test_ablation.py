@@ -2,7 +2,6 @@
 
 import json
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,8 +12,7 @@ from scipy.special import erf
 from postprocess.readers import Frame
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "mk"))
-import ablation  # noqa: E402  (mk/ablation.py)
+from mk import ablation
 
 PREFIX = {"tangential": "TANGENTIAL_", "rolling_friction": "ROLLING_", "surface": "SURFACE_"}
 

@@ -16,8 +16,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "mk"))
-import joblist  # noqa: E402  (mk/joblist.py)
+from mk import joblist
 
 BURN = "import time\nstart = time.process_time()\nwhile time.process_time() - start < {seconds}: pass\n"
 

@@ -1,18 +1,13 @@
 """mk/study.py's job lists, above all the repro scale that tests the paper's claims (no LIGGGHTS run)."""
 
 import math
-import sys
 from collections import Counter
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "mk"))
-import ablation  # noqa: E402  (mk/ablation.py)
-import joblist  # noqa: E402  (mk/joblist.py)
-import repro  # noqa: E402  (mk/repro.py)
-import study  # noqa: E402  (mk/study.py)
+from mk import ablation, joblist, repro_claims as repro, study
 
 REPRO = study.jobs_for("repro")
 

@@ -2,7 +2,6 @@
 
 import json
 import math
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -10,10 +9,7 @@ import pandas as pd
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "mk"))
-import repro  # noqa: E402  (mk/repro.py)
-import study_analysis  # noqa: E402  (mk/study_analysis.py)
-import verdicts  # noqa: E402  (mk/verdicts.py)
+from mk import repro_claims as repro, study_analysis, verdicts
 
 SPHERES, PROLATE = repro.drum_point(1.0, 30), repro.drum_point(3.0, 30)
 RATE = "mixing_rate_per_s"
