@@ -53,13 +53,14 @@ from pathlib import Path
 
 import numpy as np
 
-from mk import joblist, study
+from mk import joblist, spec, study
 from postprocess.energy import KineticEnergy
 from postprocess.mixing_rate import MixingRateFit
 from postprocess.readers import read_frames
 from postprocess.repose import ReposeAngle, mean_ci95
+from postprocess.run_info import RUN_INFO
 
-REPO = joblist.REPO
+REPO = spec.REPO
 RESULTS = REPO / "results" / "ablation"
 DOCS = REPO / "docs"
 T_STEADY = 0.75  # s after the start of rotation (half a revolution at 40 rpm) before the means start
@@ -96,7 +97,7 @@ SHARED_CORE_RUNS = {"addon", "addon_seed2"}
 
 
 @dataclass(frozen=True)
-class AblationJob(joblist.Job):
+class AblationJob(spec.Job):
     label: str = ""
     what: str = ""
 
@@ -183,7 +184,7 @@ def scene_metrics(frames, dt: float, t_steady: float = T_STEADY) -> dict:
 
 
 def job_scene_metrics(job_dir: Path) -> dict:
-    """scene_metrics of a job folder's dumps, with its dt (run_info.txt)."""
+    """scene_metrics of a job folder's dumps, with its dt (run_info.json)."""
     frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
     dt = joblist.run_dt(job_dir)
     return dict(scene_metrics(frames, dt), dt=dt)
@@ -544,7 +545,7 @@ def aggregate(results: Path | None = None, docs: Path | None = None) -> None:
     for row in rows:
         row["what"] = labels.get(row["name"], row.get("what"))  # the job list's words, not those of its run
         job_dir = results / row["name"]
-        if (job_dir / "run_info.txt").exists():  # the scene metrics as defined now, from the job's frames
+        if (job_dir / RUN_INFO).exists():  # the scene metrics as defined now, from the job's frames
             row.update(job_scene_metrics(job_dir))
         lacey_csv = job_dir / "lacey.csv"
         if lacey_csv.exists():  # second fit with If = 1 (fully mixed): less sensitive to a plateau not yet reached

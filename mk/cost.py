@@ -13,9 +13,13 @@ from __future__ import annotations
 
 import math
 
-from mk import joblist
+from mk import spec
 
-PER_PARTICLE_STEP = {("sphere_addon", 1.0): 9.0e-7, ("addon", 1.5): 4.99e-6 * 0.86, ("addon", 3.0): 1.8 * 4.99e-6 * 0.86}
+PER_PARTICLE_STEP = {
+    ("sphere_addon", 1.0): 9.0e-7,
+    ("addon", 1.5): 4.99e-6 * 0.86,
+    ("addon", 3.0): 1.8 * 4.99e-6 * 0.86,
+}
 
 
 def per_particle_step(model: str, sigma: float, table: dict | None = None) -> float:
@@ -32,6 +36,6 @@ def per_particle_step(model: str, sigma: float, table: dict | None = None) -> fl
 def estimated_cpu_s(job, table: dict | None = None) -> float:
     """np-1 CPU seconds of a job: particles x steps (fill, settle at its minimum, rotation) x the cost per
     particle-step of its model and shape."""
-    v = joblist.job_values(job)
-    steps = math.ceil(joblist.simulated_seconds(job) / joblist.time_step(v))
+    v = spec.job_values(job)
+    steps = math.ceil(spec.simulated_seconds(job) / spec.time_step(v))
     return v["N"] * steps * per_particle_step(str(v["model"]), float(v["sigma"]), table)

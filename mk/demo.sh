@@ -12,9 +12,6 @@ np=${NP:-2}
 model=${MODEL:-addon}
 python=${PYTHON:-.venv/bin/python}
 run="$out/run"
-# the drum diameter: the demo's, unless a -var D pair among the extra arguments changes it
-drum_diameter() { while [ $# -ge 3 ]; do [ "$1" = -var ] && [ "$2" = D ] && { echo "$3"; return; }; shift; done; echo 0.06; }
-diameter=$(drum_diameter "$@")
 mkdir -p "$run"
 rm -f "$run"/dump.*.txt
 
@@ -22,7 +19,7 @@ echo "demo: $model model, $np MPI ranks; LIGGGHTS log in $run/log.liggghts"
 start=$(date +%s.%N)
 mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.liggghts" \
   "$@" -var out "$run" -var model "$model" \
-  -var N 360 -var sigma 1.5 -var D "$diameter" -var L 0.02 -var drum_wall primitive \
+  -var N 360 -var sigma 1.5 -var D 0.06 -var L 0.02 -var drum_wall primitive \
   -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
   -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.txt" 2>&1 &
 liggghts_pid=$!
@@ -37,9 +34,7 @@ if [ "$status" -ne 0 ]; then
 fi
 wall=$(awk -v start="$start" -v end="$(date +%s.%N)" 'BEGIN { printf "%.1f", end - start }')
 
-info() { awk -v key="$1" '$1 == key {print $2}' "$run/run_info.txt"; }
 # dump steps count from the start of rotation, so t0 = 0 and the first frame is the settled bed (C0);
-# the summary's mixing_rate_per_s is the paper's R_m (I0 = 0, If = 1), see postprocess/README.md
-"$python" -m postprocess demo-report --dumps "$run/dump.*.txt" --out "$out" \
-  --model "$(info model)" --rpm "$(info rpm)" --sigma "$(info sigma)" --dt "$(info dt)" --t0 0 --wall-time "$wall" \
-  --drum-radius "$(awk -v d="$diameter" 'BEGIN { print d / 2 }')"
+# rpm, sigma, model, dt and the drum radius come from the run's run_info.json; the summary's
+# mixing_rate_per_s is the paper's R_m (I0 = 0, If = 1), see postprocess/README.md
+"$python" -m postprocess demo-report --dumps "$run/dump.*.txt" --out "$out" --t0 0 --wall-time "$wall"

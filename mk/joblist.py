@@ -7,7 +7,7 @@ invocation of a job is kept: an interrupted one's goes to cpu_segments.txt, and 
 cpu_time_s is their sum with the finishing one's.
 
 Command line of a job list: list, run [--only NAME ...] [--dry-run], run-one --index K, aggregate, each
-with --np where it runs jobs (job_list_parser, selected_jobs, run_selected); slurm_script writes a Slurm
+with --np where it runs jobs (job_list_parser, selected_jobs, run_selected); mk/slurm.py writes a Slurm
 array with one task per job.
 """
 
@@ -16,128 +16,19 @@ from __future__ import annotations
 import argparse
 import fcntl
 import json
-import math
 import os
-import re
 import resource
 import shlex
 import signal
 import subprocess
 import sys
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-DECKS = REPO / "inputs"
-DRUM_DECKS = ("in.drum_periodic", "in.drum_validation")  # lib/drum.in's stages, restart files and checkpoints
-# the -var values a job's name shows, per deck (a deck not listed: sigma)
-NAME_KEYS = {"in.drum_periodic": ("sigma", "rpm", "D"), "in.drum_validation": ("rpm",)}
+from mk.spec import DECKS, DRUM_DECKS, REPO, Job, check_variables
+from postprocess.run_info import RUN_INFO, run_info_dt
+
 CPU_SEGMENTS = "cpu_segments.txt"  # per job: CPU seconds of each earlier, interrupted invocation
-
-
-@dataclass(frozen=True)
-class Job:
-    study: str  # what the run is for (a study, a family of the ablation)
-    deck: str  # a file of inputs/
-    variables: dict = field(hash=False)  # -var values
-    replicate: int = 0  # k > 0: the k-th insertion seed of the same point, named ..._seed<k>
-    label: str = ""  # a variant of the point whose variables the name keys do not show, named ..._<label>
-    point: str = ""  # the point's name, if not made from the deck and its variables
-    bed: str = ""  # drum decks: the folder (beside the job's) of a settled bed that several jobs rotate
-
-    @property
-    def name(self) -> str:
-        if self.point:
-            return f"{self.point}_seed{self.replicate}" if self.replicate else self.point
-        keys = NAME_KEYS.get(self.deck, ("sigma",))
-        name = f"{self.deck[3:]}_" + "_".join(f"{key}{self.variables[key]:g}" for key in keys)
-        name += f"_{self.label}" if self.label else ""
-        return f"{name}_seed{self.replicate}" if self.replicate else name
-
-
-# ---------------------------------------------------------------- deck variables
-
-DECLARATION = re.compile(r'^\s*variable\s+(\w+)\s+(index|string)\s+("[^"]*"|\S+)', re.M)
-INCLUDE = re.compile(r"^\s*include\s+(\S+)", re.M)
-REFERENCE = re.compile(r"\$\{(\w+)\}")
-
-
-def deck_variables(deck: str, values: dict | None = None) -> dict:
-    """The index-style variables (those -var sets) of an inputs/ deck and of the files it includes, with
-    their defaults as text. Include paths are resolved with `values` first, then the decks' own index and
-    string variables (${root} is the repository); an include whose path stays unresolved is passed over."""
-    values = {key: str(value) for key, value in (values or {}).items()}
-    strings, found, todo, seen = {"root": str(REPO)}, {}, [DECKS / deck], set()
-    while todo:
-        path = todo.pop(0)
-        if path in seen or not path.exists():
-            continue
-        seen.add(path)
-        text = path.read_text()
-        for name, style, default in DECLARATION.findall(text):
-            default = default.strip('"')
-            if style == "index":
-                found.setdefault(name, default)
-            strings.setdefault(name, default)
-        for target in INCLUDE.findall(text):
-            resolved = REFERENCE.sub(lambda m: values.get(m[1], strings.get(m[1], m[0])), target)
-            if "${" not in resolved:
-                todo.append(Path(resolved))
-    return found
-
-
-def check_variables(job: Job, passed: dict) -> None:
-    """A ValueError naming the -var values the job's deck does not declare (LIGGGHTS would ignore them)."""
-    unknown = sorted(set(passed) - set(deck_variables(job.deck, passed)))
-    if unknown:
-        raise ValueError(f"{job.name}: inputs/{job.deck} declares no index variable {', '.join(unknown)}")
-
-
-# ---------------------------------------------------------------- cost estimate
-
-# CPU seconds per particle and time step at E = 100 MPa (docs/decks.md, "Job lists"). addon: measured on
-# 1000 spheroids sigma 1.5 rotating in the 100 mm drum at 5 MPa (4.99e-6 s, np 1), times the ablation's
-# per-step cost of 100 MPa against 5 MPa (0.86: smaller overlaps, fewer contacts). sphere_addon: measured on
-# the repro job drum_periodic_sigma1_rpm20_D0.1_seed1 (2737 CPU s at np 2 for 1000 spheres and 3.04e6 steps
-# of fill, settling and 10 s of rotation), 3.4 times the ablation's per-step ratio (0.062) applied to addon.
-CPU_PER_PARTICLE_STEP = {"addon": 4.99e-6 * 0.86, "sphere_addon": 9.0e-7}
-
-
-def job_values(job: Job) -> dict:
-    """The job's -var values over its deck's defaults, as numbers where they are numbers."""
-
-    def number(text):
-        try:
-            return float(text)
-        except ValueError:
-            return text
-
-    return {
-        key: number(str(value)) for key, value in {**deck_variables(job.deck, job.variables), **job.variables}.items()
-    }
-
-
-def time_step(v: dict) -> float:
-    """lib/shape.in's dt: the user's, or dt_fraction x the Rayleigh time of the smallest semi-axis."""
-    a = v["r_eq"] * v["sigma"] ** (-1 / 3)
-    shear_modulus = v["E"] / (2 * (1 + v["nu"]))
-    rayleigh = math.pi * min(a, v["sigma"] * a) * math.sqrt(v["density"] / shear_modulus) / (0.1631 * v["nu"] + 0.8766)
-    return v["dt"] if v["dt"] > 0 else v["dt_fraction"] * rayleigh
-
-
-def simulated_seconds(job: Job) -> float:
-    """Fill, settle and (drum decks) rotation."""
-    v = job_values(job)
-    rotation = v["revolutions"] * 60 / v["rpm"] if job.deck in DRUM_DECKS else 0.0
-    return v["fill_time"] + v["settle_time"] + rotation
-
-
-def estimated_cpu_s(job: Job) -> float:
-    """CPU seconds of the job at np 1: particles x steps x CPU_PER_PARTICLE_STEP of its model (all particles
-    from the first step: an upper bound for the fill); NaN for a model without a measured cost."""
-    v = job_values(job)
-    return v["N"] * math.ceil(simulated_seconds(job) / time_step(v)) * CPU_PER_PARTICLE_STEP.get(v["model"], math.nan)
 
 
 # ---------------------------------------------------------------- one deck run
@@ -273,8 +164,8 @@ def run_deck(
 
 
 def run_dt(job_dir: Path) -> float:
-    """The time step a drum job ran with (the deck writes it to run_info.txt)."""
-    return float(dict(line.split() for line in (job_dir / "run_info.txt").read_text().splitlines())["dt"])
+    """The time step a drum job ran with (the deck records it in run_info.json)."""
+    return run_info_dt(job_dir / RUN_INFO)
 
 
 # ---------------------------------------------------------------- CPU time
@@ -520,20 +411,3 @@ def run_command(parser, args, jobs: list, folder: Path, run_one, tag: str, after
     else:
         stop_on_sigterm()
         run_selected(chosen, folder, run_one, tag, after_each, after_all)
-
-
-def slurm_script(script: str, scale: str, count: int, ntasks: int, wall: str, results: str) -> str:
-    """A Slurm array with one task per job of `mk/<script> --scale <scale>`; output under results/."""
-    return f"""#!/bin/bash
-# One Slurm array task per study job; finished jobs are skipped on resubmission, and an interrupted
-# job continues from its latest checkpoint.
-# After all tasks: python mk/{script} aggregate --scale {scale}
-#SBATCH --job-name=drum-study-{scale}
-#SBATCH --array=0-{count - 1}
-#SBATCH --ntasks={ntasks}
-#SBATCH --time={wall}
-#SBATCH --chdir={REPO}
-#SBATCH --output={results}/slurm-%A_%a.out
-cd {REPO}
-.venv/bin/python mk/{script} run-one --scale {scale} --index $SLURM_ARRAY_TASK_ID --np $SLURM_NTASKS
-"""

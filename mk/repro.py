@@ -20,41 +20,12 @@ import os
 import time
 from pathlib import Path
 
-from mk import cost, joblist, repro_jobs
-from mk.joblist import REPO
+from mk import cost, joblist, repro_jobs, repro_plan, repro_report, slurm
+from mk.spec import REPO
 
 RESULTS = REPO / "results" / "repro"
 KEPT = REPO / "docs" / "repro" / "runs"
 PARALLEL_EFFICIENCY = 0.9  # wall time at np ranks: CPU time / (np x this); np 2 on 1000 particles
-
-
-def job_list() -> list[joblist.Job]:
-    return repro_jobs.cheapest_first(repro_jobs.stiffness_jobs(), cost.estimated_cpu_s)
-
-
-def plan_table(jobs):
-    import pandas as pd
-
-    rows = []
-    for k, job in enumerate(jobs):
-        v = joblist.job_values(job)
-        rows.append(
-            dict(
-                index=k,
-                name=job.name,
-                sigma=v["sigma"],
-                paper_rpm=repro_jobs.paper_rpm(job),
-                rpm=v["rpm"],
-                E=v["E"],
-                dt=joblist.time_step(v),
-                simulated_s=joblist.simulated_seconds(job),
-                cpu_h=cost.estimated_cpu_s(job) / 3600,
-                done=(KEPT / job.name / "result.json").exists(),
-            )
-        )
-    table = pd.DataFrame(rows)
-    table["cumulative_cpu_h"] = table["cpu_h"].cumsum()
-    return table
 
 
 def deadline(text: str | None) -> float:
@@ -82,15 +53,22 @@ def main(argv=None) -> None:
     subs["slurm"].add_argument("--ntasks", type=int, default=1, help="MPI ranks per array task (default 1)")
     subs["slurm"].add_argument("--time", default="48:00:00")
     subs["slurm"].add_argument("-o", "--output", required=True)
+    for name in ("run", "run-one", "plan", "list", "slurm"):
+        subs[name].add_argument("--grid", action="store_true", help="add the rest of the paper's grid (a cluster's)")
+        subs[name].add_argument("--grid-E", type=float, help="the grid's E (default: the adopted, else 100 MPa)")
     args = parser.parse_args(argv)
-    jobs = job_list()
+    jobs = repro_plan.job_list(KEPT, grid=getattr(args, "grid", False), grid_E=getattr(args, "grid_E", None))
     if args.command == "list":
         for index, job in enumerate(jobs):
             print(f"{index:3d} {job.name}")
     elif args.command == "plan":
-        table = plan_table(jobs)
+        table = repro_plan.plan_table(jobs, KEPT)
         print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
-        print(f"repro: {len(table)} jobs, {table['cpu_h'].sum():.1f} CPU hours estimated at np 1")
+        left = table[~table["done"]]
+        print(
+            f"repro: {len(table)} jobs, {table['cpu_h'].sum():.1f} CPU hours estimated at np 1; "
+            f"{len(left)} not run, {left['cpu_h'].sum():.1f} CPU hours"
+        )
         if args.output:
             table.to_csv(args.output, index=False, float_format="%.6g")
     elif args.command in ("run", "run-one"):
@@ -120,10 +98,24 @@ def main(argv=None) -> None:
         joblist.run_command(parser, args, jobs, RESULTS, run_one, "repro")
     elif args.command == "slurm":
         RESULTS.mkdir(parents=True, exist_ok=True)
-        Path(args.output).write_text(joblist.slurm_script(len(jobs), args.ntasks, args.time, str(RESULTS)))
+        options = "--grid" + (f" --grid-E {args.grid_E:g}" if args.grid_E else "") if args.grid else ""
+        script = slurm.array_script(
+            "-m mk.repro",
+            [job.name for job in jobs],
+            args.ntasks,
+            args.time,
+            str(RESULTS),
+            "drum-repro",
+            run_options=options,
+        )
+        Path(args.output).write_text(script)
         print(f"repro: wrote {args.output} ({len(jobs)} array tasks)")
     else:
-        raise SystemExit("repro: aggregate is not written yet")
+        decided = repro_report.aggregate(KEPT, REPO / "docs" / "repro", REPO / "docs" / "reproduction.md")
+        print(
+            f"repro: {decided['runs']} kept runs aggregated; rate statistic {decided['rate']}, E {decided['E']}; "
+            f"figures {', '.join(decided['figures']) or 'none'}"
+        )
 
 
 if __name__ == "__main__":

@@ -18,40 +18,35 @@ import subprocess
 from dataclasses import replace
 from pathlib import Path
 
+import pandas as pd
+
 from mk import joblist
-from mk.joblist import REPO, Job
+from mk.spec import REPO, Job, fill_level, froude, rotation_s
+from postprocess.energy import steady_frames
+from postprocess.geometry import default_cell_size
+from postprocess.lacey import LaceyIndex
+from postprocess.readers import read_frames
+from postprocess.report import RunDescription, write_demo_report
+from postprocess.velocity import VelocityField
 
 SCHEMA_VERSION = 2  # result.json's layout: 2 adds schema_version, build, bed and paper_rpm
 PAPER_D = 0.20  # the paper's drum diameter at its 21 % fill level (m)
 PAPER_L = 0.05
 PAPER_N = 10000
-R_EQ = 0.002  # the paper's equal-volume radius (m)
 D = 0.10  # ours
 L = 0.02
-GRAVITY = 9.81
 PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
 SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 15485867, 67867979, 86028157, 49979687)
 MIN_ROTATION_S = 10.0  # the paper averages its kinetic energies over 3-10 s
 EXTEND_S = 2.5
 MAX_ROTATION_S = 30.0
 REACHED = 0.9
-KEPT = ("result.json", "lacey.csv", "energy.csv", "flowing_layer.csv", "velocity_field.csv", "summary.json")
+KEPT = ("result.json", "lacey.csv", "energy.csv", "sliding_layer.csv", "velocity_field.csv", "summary.json")
 KEPT_FROM_RUN = ("run_info.json",)
 KEPT_FROM_BED = ("bed_info.json",)
 
 
-def fill_level(particles, diameter, length, r_eq: float = R_EQ):
-    """The paper's fill level: the particles' volume over the drum's (10000 particles in D = 200 mm,
-    L = 50 mm: 21.3 %; in D = 320 mm: 8.3 %)."""
-    return particles * (4 / 3) * math.pi * r_eq**3 / (math.pi * diameter**2 / 4 * length)
-
-
 N = round(fill_level(PAPER_N, PAPER_D, PAPER_L) / fill_level(1, D, L))  # 1000
-
-
-def froude(rpm: float, diameter: float) -> float:
-    """w^2 R / g of a drum of diameter D turning at rpm."""
-    return (2 * math.pi * rpm / 60) ** 2 * (diameter / 2) / GRAVITY
 
 
 def matched_rpm(paper_rpm: float, paper_diameter: float, diameter: float) -> float:
@@ -93,7 +88,9 @@ def drum_job(sigma: float, paper_rpm: float, E: float, replicate: int, paper_dia
 
 STIFFNESS_RPM = 30  # the paper's; 42.4 rpm in our drum
 STIFFNESS_E = (5e6, 2e7, 1e8)
+PAPER_E = 1e9  # Table 1
 STIFFNESS_SEEDS = 4
+STIFFNESS_SIGMAS = (1.0, 1.5)
 
 
 def stiffness_jobs() -> list[Job]:
@@ -101,11 +98,11 @@ def stiffness_jobs() -> list[Job]:
     seeds at each E of STIFFNESS_E, then the paper's 1 GPa with one seed each."""
     jobs = [
         drum_job(sigma, STIFFNESS_RPM, E, k)
-        for sigma in (1.0, 1.5)
+        for sigma in STIFFNESS_SIGMAS
         for E in STIFFNESS_E
         for k in range(1, STIFFNESS_SEEDS + 1)
     ]
-    return jobs + [drum_job(sigma, STIFFNESS_RPM, 1e9, 1) for sigma in (1.0, 1.5)]
+    return jobs + [drum_job(sigma, STIFFNESS_RPM, PAPER_E, 1) for sigma in STIFFNESS_SIGMAS]
 
 
 def cheapest_first(jobs: list[Job], cost, pair: int = 2) -> list[Job]:
@@ -118,10 +115,6 @@ def cheapest_first(jobs: list[Job], cost, pair: int = 2) -> list[Job]:
 # ---------------------------------------------------------------- how long a job rotates
 
 
-def rotation_s(variables: dict) -> float:
-    return float(variables["revolutions"]) * 60.0 / float(variables["rpm"])
-
-
 def run_info(job_dir: Path) -> dict:
     """The run_info.json the deck wrote at the start of the rotation ({} before it)."""
     path = job_dir / "run_info.json"
@@ -130,11 +123,6 @@ def run_info(job_dir: Path) -> dict:
 
 def lacey_curve(job_dir: Path):
     """time (s of rotation) and lacey of a drum job's frames so far; empty before the rotation."""
-    import pandas as pd
-
-    from postprocess.geometry import default_cell_size
-    from postprocess.lacey import LaceyIndex
-    from postprocess.readers import read_frames
 
     paths, info = sorted(job_dir.glob("dump.*.txt")), run_info(job_dir)
     if not paths or not info:
@@ -171,16 +159,20 @@ def run_until_reached(job: Job, job_dir: Path) -> Job | None:
 # ---------------------------------------------------------------- the build a job list runs
 
 
+ENGINE_SOURCES = ("liggghts_src_patch", "mk/liggghts.mk", "mk/fetch_liggghts.sh")
+
+
 def build_commit() -> str:
-    """The repository's commit, with -dirty when the add-on or the patches differ from it."""
-    commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=REPO, capture_output=True, text=True)
-    dirty = subprocess.run(
-        ["git", "status", "--porcelain", "liggghts_src_patch", "mk/liggghts.mk"],
+    """The commit that last changed what build/liggghts is built from (the patched LIGGGHTS), with -dirty
+    when those files differ from it: jobs of one build name ran the same engine."""
+    last = subprocess.run(
+        ["git", "log", "-1", "--format=%h", "--abbrev=12", "--", *ENGINE_SOURCES],
         cwd=REPO,
         capture_output=True,
         text=True,
     )
-    return commit.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    dirty = subprocess.run(["git", "status", "--porcelain", *ENGINE_SOURCES], cwd=REPO, capture_output=True, text=True)
+    return last.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
 
 
 def frozen_binary(folder: Path) -> tuple[Path, str]:
@@ -221,12 +213,8 @@ def paper_rpm(job: Job) -> float:
 
 def analyse(job: Job, job_dir: Path, wall_time: float, build: str = "") -> dict:
     """joblist.run_job's analyse hook: the drum report of the job's frames (lacey.csv, energy.csv,
-    flowing_layer.csv, summary.json and its figures), the cross-section velocity field over the steady
+    sliding_layer.csv, summary.json and its figures), the cross-section velocity field over the steady
     frames (velocity_field.csv), and result.json's record of the run."""
-    from postprocess.energy import steady_frames
-    from postprocess.readers import read_frames
-    from postprocess.report import RunDescription, write_demo_report
-    from postprocess.velocity import VelocityField
 
     info = run_info(job_dir)
     v = job.variables

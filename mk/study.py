@@ -1,7 +1,6 @@
 """The paper's parameter studies as a resumable job list (``make study``).
 
-    python mk/study.py list      --scale demo|paper|repro
-    python mk/study.py plan      --scale repro [-o plan.csv]   (run order, estimated CPU hours, claims)
+    python mk/study.py list      --scale demo|paper
     python mk/study.py run       --scale demo --np 2 [--only NAME ...] [--dry-run]
     python mk/study.py run-one   --scale paper --index K --np 64     (one job, e.g. a Slurm task)
     python mk/study.py slurm     --scale paper --ntasks 64 --time 48:00:00 -o study.sbatch
@@ -11,10 +10,8 @@ Studies (Wang & Ji 2019, sections 4-5): mixing rate against rpm (spheres,
 sigma 0.5 and 3), against fill level (drum diameter at fixed N), against sigma,
 and the packing fraction against sigma (periodic box beds, and C0 of every
 settled drum bed). Scales demo and paper run each point once with stock's
-contact laws. Scale repro tests the paper's claims with its model: the add-on,
-the paper's fill level, 10 s of rotation and 3 insertion seeds per point, each
-run defined once and shared by the claims that use it, in an order that
-completes the cheapest claim first (docs/decks.md, "Job lists"). R_m follows the
+contact laws; the claims of the paper are tested with its own model by the
+repro job list (python -m mk.repro, docs/reproduction.md). R_m follows the
 paper (I0 = 0, If = 1), fitted over the same seconds of rotation in every job
 (fit_window_s), with a moving-block bootstrap interval (ci95_low, ci95_high); see
 postprocess/README.md. Jobs run through mk/joblist.py (done when result.json
@@ -27,9 +24,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from mk import joblist, study_analysis
-from mk.joblist import REPO, Job
-from mk.repro_claims import PAPER_DIAMETERS, REPRO_SCALE, claims, print_plan, priority_order
+from mk import joblist, slurm, study_analysis
+from mk.repro_jobs import PAPER_DIAMETERS
+from mk.spec import REPO, Job
 
 SIGMAS = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]
 RPMS = (20, 30, 40, 50)
@@ -45,7 +42,6 @@ SCALES = {
     "paper": dict(
         drum=dict(N=10000, L=0.05, E=1e9, revolutions=5), packing=dict(N=2000, W=0.04, E=1e9), diameter_factor=1.0
     ),
-    "repro": REPRO_SCALE,  # mk/repro.py
 }
 RESULTS = REPO / "results" / "study"
 
@@ -55,8 +51,6 @@ def model_for(sigma: float) -> str:
 
 
 def jobs_for(scale: str) -> list[Job]:
-    if scale == "repro":
-        return [job for _, jobs in priority_order(claims()) for job in jobs]
     setup = SCALES[scale]
     base_d = PAPER_DIAMETERS[0] * setup["diameter_factor"]
 
@@ -101,22 +95,16 @@ def analyse(job: Job, job_dir: Path, wall_time: float) -> dict:
     return study_analysis.analyse(job, job_dir, wall_time, fit_window_s(job))
 
 
-def lengthen(scale: str):
-    """joblist.run_job's lengthen hook of a scale: repro's drum jobs run on until mixed."""
-    return study_analysis.run_until_mixed if scale == "repro" else None
-
-
 def aggregate(scale: str) -> None:
     base_d = PAPER_DIAMETERS[0] * SCALES[scale]["diameter_factor"]
-    study_analysis.aggregate(RESULTS / scale, base_d, claims() if scale == "repro" else [])
+    study_analysis.aggregate(RESULTS / scale, base_d)
 
 
 def main(argv=None) -> None:
-    parser, subs = joblist.job_list_parser(__doc__, default_np=2, extra_commands=("plan", "slurm"))
+    parser, subs = joblist.job_list_parser(__doc__, default_np=2, extra_commands=("slurm",))
     for sub in subs.values():
         sub.add_argument("--scale", choices=SCALES, default="demo")
-    subs["plan"].add_argument("-o", "--output", help="also write the table as CSV here")
-    subs["slurm"].add_argument("--ntasks", type=int, help="MPI ranks per array task (default 32; repro: 1)")
+    subs["slurm"].add_argument("--ntasks", type=int, help="MPI ranks per array task (default 32)")
     subs["slurm"].add_argument("--time", default="48:00:00")
     subs["slurm"].add_argument("-o", "--output", required=True)
     args = parser.parse_args(argv)
@@ -125,24 +113,30 @@ def main(argv=None) -> None:
     if args.command == "list":
         for index, job in enumerate(jobs):
             print(f"{index:3d} {job.name:40s} {job.study}")
-    elif args.command == "plan":
-        print_plan(jobs, claims() if args.scale == "repro" else [], args.output)
     elif args.command in ("run", "run-one"):
         joblist.run_command(
             parser,
             args,
             jobs,
             folder,
-            lambda job: joblist.run_job(job, folder, args.np, analyse, tag="study", lengthen=lengthen(args.scale)),
+            lambda job: joblist.run_job(job, folder, args.np, analyse, tag="study"),
             "study",
             after_all=(lambda: aggregate(args.scale)) if args.command == "run" else None,
         )
     elif args.command == "slurm":
-        ntasks = args.ntasks or SCALES[args.scale].get("slurm_ntasks", 32)
+        ntasks = args.ntasks or 32
         folder.mkdir(parents=True, exist_ok=True)  # Slurm writes no output into a missing folder
-        Path(args.output).write_text(
-            joblist.slurm_script("study.py", args.scale, len(jobs), ntasks, args.time, str(folder))
+        names = [job.name for job in jobs]
+        script = slurm.array_script(
+            "mk/study.py",
+            names,
+            ntasks,
+            args.time,
+            str(folder),
+            f"drum-study-{args.scale}",
+            run_options=f"--scale {args.scale}",
         )
+        Path(args.output).write_text(script)
         print(f"study: wrote {args.output} ({len(jobs)} array tasks)")
     else:
         aggregate(args.scale)

@@ -1,35 +1,27 @@
-"""The analysis of mk/study.py's jobs: one job's result, how long a drum job runs, and a scale's pooled
-table, verdicts and figures.
+"""The analysis of mk/study.py's jobs (scales demo and paper): one job's result, and a scale's pooled
+table and figures.
 
-Drum jobs get postprocess's drum report in their folder (lacey.csv, energy.csv, flowing_layer.csv,
+Drum jobs get postprocess's drum report in their folder (lacey.csv, energy.csv, sliding_layer.csv,
 snapshots and summary), whose keys go into result.json flattened: R_m in the paper's convention with its
 moving-block bootstrap interval (ci95_low, ci95_high), the times to M = 0.8 and 0.9, the mean E_t and E_r
-over 3-10 s, the wall-slip ratio, the flowing layer at mid-chord, the dynamic angle of repose and C0.
-Repro's drum jobs run for at least their 10 s and on, in steps of EXTEND_S, until the Lacey index has
-stayed at or above MIXED for the last HOLD_S, up to MAX_ROTATION_S (run_until_mixed).
+over 3-10 s, the wall-slip ratio, the sliding layer at mid-chord, the dynamic angle of repose and C0.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
 
-from mk import joblist, repro_claims as repro, study_figures, verdicts
-from mk.joblist import DRUM_DECKS, Job, run_dt
-from postprocess.geometry import default_cell_size
-from postprocess.lacey import LaceyIndex
+from mk import joblist, spec, study_figures
+from mk.joblist import run_dt
+from mk.spec import Job, fill_level
 from postprocess.packing import PackingFraction
 from postprocess.readers import read_frames
 from postprocess.replicates import pool
 from postprocess.report import RunDescription, write_demo_report
 
-MIXED = 0.9
-HOLD_S = 2.0  # s of rotation the Lacey index must have stayed at or above MIXED
-EXTEND_S = 2.5  # s of rotation added per step
-MAX_ROTATION_S = 30.0
 POOLED = [
     "mixing_rate_per_s",
     "final_lacey",
@@ -42,60 +34,13 @@ POOLED = [
     "wall_slip_ratio",
     "surface_speed_m_per_s",
     "zero_velocity_depth_m",
-    "flowing_layer_depth_m_0.05",
-    "flowing_layer_depth_m_0.1",
-    "flowing_layer_depth_m_0.2",
-    "flowing_layer_angle_deg",
+    "sliding_layer_depth_m_0.05",
+    "sliding_layer_depth_m_0.1",
+    "sliding_layer_depth_m_0.2",
+    "sliding_layer_angle_deg",
     "rotation_s",
     "cpu_time_s",
 ]
-
-
-def rotation_s(variables: dict) -> float:
-    return float(variables["revolutions"]) * 60.0 / float(variables["rpm"])
-
-
-def lacey_curve(job_dir: Path) -> pd.DataFrame:
-    """time (s of rotation) and lacey of a drum job's frames so far; empty before the rotation."""
-    paths = sorted(job_dir.glob("dump.*.txt"))
-    if not paths or not (job_dir / "run_info.txt").exists():
-        return pd.DataFrame(columns=["time", "lacey"])
-    frames = read_frames(paths)
-    curve = LaceyIndex(frames, default_cell_size(frames[0])).run().results
-    curve["time"] = curve["step"] * run_dt(job_dir)
-    return curve[["time", "lacey"]]
-
-
-def held_mixed(curve: pd.DataFrame) -> bool:
-    """The Lacey index has stayed at or above MIXED over the last HOLD_S of the curve."""
-    end = float(curve["time"].max())
-    return end >= HOLD_S and bool((curve.loc[curve["time"] >= end - HOLD_S - 1e-9, "lacey"] >= MIXED).all())
-
-
-def last_checkpoint_s(job_dir: Path) -> float:
-    """Seconds of rotation of a drum job's newest checkpoint (0 without one)."""
-    steps = [int(path.name.split(".")[1]) for path in job_dir.glob("rotating.*.restart")]
-    return max(steps) * run_dt(job_dir) if steps and (job_dir / "run_info.txt").exists() else 0.0
-
-
-def run_until_mixed(job: Job, job_dir: Path) -> Job | None:
-    """joblist.run_job's lengthen hook: the drum job to run next, or None once it has run long enough: its
-    own rotation first, then EXTEND_S more at a time until held_mixed or MAX_ROTATION_S. A finished job
-    whose frames are gone is left as it is. Other jobs run once (until their result exists)."""
-    finished = (job_dir / "result.json").exists()
-    if job.deck not in DRUM_DECKS:
-        return None if finished or (job_dir / "bed.txt").exists() else job
-    curve = lacey_curve(job_dir)
-    if finished and curve.empty:
-        return None
-    # never less than the newest checkpoint, which `continue` starts from
-    end = max(float(curve["time"].max()) if len(curve) else 0.0, last_checkpoint_s(job_dir))
-    if end < rotation_s(job.variables) - 1e-9:
-        return job
-    if held_mixed(curve) or end >= MAX_ROTATION_S - 1e-9:
-        return None
-    seconds = min(end + EXTEND_S, MAX_ROTATION_S)
-    return replace(job, variables=dict(job.variables, revolutions=seconds * float(job.variables["rpm"]) / 60.0))
 
 
 def flat_summary(summary: dict) -> dict:
@@ -110,8 +55,8 @@ def flat_summary(summary: dict) -> dict:
         flat[f"{name}_low"], flat[f"{name}_high"] = low, high
     flat["fit_window_s"] = flat.pop("fit_window_s")[1]
     flat["energy_window_start_s"], flat["energy_window_end_s"] = flat.pop("energy_window_s")
-    for threshold, depth in (flat.pop("flowing_layer_depth_m", None) or {}).items():
-        flat[f"flowing_layer_depth_m_{threshold}"] = depth
+    for threshold, depth in (flat.pop("sliding_layer_depth_m", None) or {}).items():
+        flat[f"sliding_layer_depth_m_{threshold}"] = depth
     flat["notes"] = "; ".join(flat.get("notes", []))
     return flat
 
@@ -120,7 +65,7 @@ def analyse(job: Job, job_dir: Path, wall_time: float, fit_window: float | None)
     """A finished job's result.json: its variables, and the packing fraction of its bed or the drum
     report of its rotation (R_m fitted over fit_window seconds)."""
     result = dict(job.variables, study=job.study, name=job.name, wall_time_s=wall_time)
-    v = joblist.job_values(job)
+    v = spec.job_values(job)
     if job.deck == "in.packing":
         frame = read_frames([job_dir / "bed.txt"])[0]
         # control volume: full periodic width, from 2 particle sizes above the floor to 2 below the bed top
@@ -144,8 +89,7 @@ def analyse(job: Job, job_dir: Path, wall_time: float, fit_window: float | None)
     result.update(summary)  # its revolutions: those of the last frame
     result.update(
         rotation_s=float(curve["time"].max()),
-        held_mixed=held_mixed(curve),
-        fill_level=repro.fill_level(int(v["N"]), float(v["D"]), float(v["L"])),
+        fill_level=fill_level(int(v["N"]), float(v["D"]), float(v["L"])),
     )
     return result
 
@@ -166,14 +110,14 @@ def results_table(folder: Path) -> pd.DataFrame:
     if len(table):
         table["point"] = table["name"].str.replace(r"_seed\d+$", "", regex=True)
         if {"N", "D", "L"} <= set(table):  # also for results written before fill_level was a key
-            recomputed = repro.fill_level(table["N"], table["D"], table["L"])
+            recomputed = fill_level(table["N"], table["D"], table["L"])
             table["fill_level"] = recomputed.fillna(table["fill_level"]) if "fill_level" in table else recomputed
     return table
 
 
-def aggregate(folder: Path, base_d: float, claims: list) -> None:
-    """results.csv (every job), points.csv (replicates pooled: n, mean, 95 % interval per metric),
-    claims.csv and claims.md (the verdicts, with claims) and the figures, in folder."""
+def aggregate(folder: Path, base_d: float) -> None:
+    """results.csv (every job), points.csv (replicates pooled: n, mean, 95 % interval per metric) and the
+    figures, in folder."""
     table = results_table(folder)
     if table.empty:
         print(f"study: no finished jobs in {folder}")
@@ -182,9 +126,5 @@ def aggregate(folder: Path, base_d: float, claims: list) -> None:
     keys = [k for k in ("point", "study", "model", "sigma", "rpm", "D", "mu_r", "fill_level") if k in table]
     points = table[keys].drop_duplicates("point").merge(pool(table, "point", POOLED), on="point")
     points.to_csv(folder / "points.csv", index=False, float_format="%.6g")
-    if claims:
-        verdict_table = verdicts.claims_table(claims, table)
-        verdict_table.to_csv(folder / "claims.csv", index=False)
-        (folder / "claims.md").write_text(verdict_table.to_markdown(index=False) + "\n")
     written = study_figures.write_figures(folder, table, points, base_d)
     print(f"study: {len(table)} finished jobs aggregated into {folder} ({len(written)} figures)")

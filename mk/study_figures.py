@@ -116,7 +116,7 @@ def write_figures(folder: Path, table: pd.DataFrame, points: pd.DataFrame, base_
     drawn = False
     for ax, sigma in zip(axes, (0.5, 1.0, 3.0), strict=True):
         runs = base[(base["sigma"] == sigma) & base["rpm"].isin([30, 50])]
-        drawn |= _curves(ax, folder, runs, "flowing_layer.csv", "up_slope_speed", "depth", "rpm")
+        drawn |= _curves(ax, folder, runs, "sliding_layer.csv", "up_slope_speed", "depth", "rpm")
         ax.set(title=f"σ = {sigma:g}, mid-chord", xlabel="up-slope speed (m/s)", ylabel="depth below surface (m)")
         ax.invert_yaxis()
     _save(fig, drawn, folder / "fig9_velocity_profiles.png", written)

@@ -1,130 +1,185 @@
-"""A verdict per claim of the paper (mk/repro.py) from the finished replicate runs of its points.
+"""Verdicts on the paper's claims from the kept repro runs, and the stiffness decision.
 
-Each Difference or Trend of a claim gives an estimate with its 95 % interval over the replicates
-(postprocess.replicates); the claim agrees if all of them agree, disagrees if any disagrees, and is
-inconclusive otherwise. A claim whose points have fewer than two finished replicates each has no
-verdict yet.
+Each claim's primary contrast (mk/repro_claims.py), with the sign the paper gives it, is tested three
+ways at one-sided level ALPHA, with Holm's correction across the claims of its family:
+  agrees        the contrast is above zero on the paper's side (p of "<= 0", Holm-adjusted, < ALPHA);
+  disagrees     it is on the other side of zero (p of ">= 0" < ALPHA);
+  contradicted  it is smaller than the minimum effect of interest (p of ">= effect" < ALPHA) without
+                being on the other side: the paper's effect, if any, is too small to matter;
+  inconclusive  none of these.
+The 95 % interval shown is over the insertion seeds (the scatter between beds), not a run's bootstrap.
+Power: of the "agrees" test at the Holm-corrected worst-case level ALPHA / m, were the true contrast
+the effect of interest, with the standard error and degrees of freedom the finished runs give.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 
-from mk.repro_claims import PAPER_DIAMETERS, REPRO_SCALE, SEEDS, Claim, Difference, Trend
-from postprocess.replicates import combined_verdict, difference_interval, slope_interval
+from mk.repro_claims import (
+    STIFFNESS_METRICS,
+    STIFFNESS_POINTS,
+    STIFFNESS_REFERENCE_E,
+    Claim,
+    Point,
+)
+from postprocess.replicates import Contrast, holm, linear_contrast, paired_contrast
 
-BASE_D = PAPER_DIAMETERS[0] * REPRO_SCALE["diameter_factor"]
-METRIC_LABELS = {
-    "mixing_rate_per_s": "R_m (1/s)",
-    "mean_translational_energy_J": "E_t (J)",
-    "mean_rotational_energy_J": "E_r (J)",
-    "packing": "packing fraction",
-    "initial_packing_fraction": "C0",
-    "surface_speed_m_per_s": "surface speed (m/s)",
-    "zero_velocity_depth_m": "flowing-layer depth (m)",
-    "flowing_layer_angle_deg": "angle of repose (deg)",
-}
-MIN_REPLICATES = 2  # an interval needs two
+ALPHA = 0.025  # one-sided; a two-sided 95 % interval
+MIN_SEEDS = 2
 
 
-def point_label(point) -> str:
-    v = point.variables
-    parts = [f"σ {v['sigma']:g}"] if "sigma" in v else []
-    parts += [f"{v['rpm']:g} rpm"] if "rpm" in v else []
-    parts += [f"D {v['D'] * 1000:g} mm"] if "D" in v and v["D"] != BASE_D else []
-    parts += [f"μ_r {v['mu_r']:g}"] if "mu_r" in v else []
-    return ", ".join(parts) or point.name
-
-
-def _values(table: pd.DataFrame, point, metric: str) -> pd.Series:
-    rows = table[table["point"] == point.name]
-    return pd.to_numeric(rows[metric], errors="coerce").dropna() if metric in rows else pd.Series(dtype=float)
-
-
-def _number(x: float) -> str:
-    return "–" if not math.isfinite(x) else f"{x:.3g}"
-
-
-def evaluate_test(test, table: pd.DataFrame) -> dict:
-    """One Difference or Trend: its text, estimate, interval and verdict (None without enough runs)."""
-    label = METRIC_LABELS.get(test.metric, test.metric)
-    if isinstance(test, Difference):
-        a, b = _values(table, test.a, test.metric), _values(table, test.b, test.metric)
-        text = f"{label}: [{point_label(test.a)}] − [{point_label(test.b)}]"
-        counts = [len(a), len(b)]
-        interval = difference_interval(a, b) if min(counts) >= 1 else None
-    elif isinstance(test, Trend):
-        rows = table[table["point"].isin([point.name for point in test.points])]
-        text = f"slope of {label} against {test.x} over {len(test.points)} points from [{point_label(test.points[0])}]"
-        counts = [len(_values(table, point, test.metric)) for point in test.points]
-        usable = rows.dropna(subset=[test.metric, test.x]) if {test.metric, test.x} <= set(rows) else rows.iloc[:0]
-        distinct = usable[test.x].nunique() if test.x in usable else 0
-        interval = slope_interval(usable[test.x], usable[test.metric]) if distinct >= 2 else None
-    else:
-        raise TypeError(f"not a claim test: {test!r}")
-    enough = min(counts) >= MIN_REPLICATES and interval is not None
-    return dict(
-        text=text,
-        expected="> 0" if test.sign > 0 else "< 0",
-        replicates=counts,
-        estimate=interval.estimate if interval else math.nan,
-        ci95_low=interval.low if interval else math.nan,
-        ci95_high=interval.high if interval else math.nan,
-        verdict=interval.verdict(test.sign) if enough else None,
+def point_rows(table: pd.DataFrame, point: Point, E: float) -> pd.DataFrame:
+    if table.empty:
+        return table
+    match = (
+        np.isclose(table["sigma"], point.sigma)
+        & np.isclose(table["paper_rpm"], point.paper_rpm)
+        & np.isclose(2 * table["D"], point.paper_D)
+        & np.isclose(table["E"], E)
     )
+    return table[match]
 
 
-def evaluate_claim(claim: Claim, table: pd.DataFrame) -> dict:
-    """The claim's row: its tests and their verdicts, the runs done, and the claim's verdict."""
-    if "point" not in table:  # no finished job
-        table = pd.DataFrame({"point": pd.Series(dtype=str)})
-    tests = [evaluate_test(test, table) for test in claim.tests]
-    needed = len(claim.points) * len(SEEDS)
-    done = sum(min(len(table[table["point"] == point.name]), len(SEEDS)) for point in claim.points)
-    if claim.no_verdict:
-        verdict = f"no verdict: {claim.no_verdict}"
-    elif not tests or any(test["verdict"] is None for test in tests):
-        missing = [test["text"] for test in tests if test["verdict"] is None]
-        verdict = (
-            f"none yet: {done} of {needed} runs finished"
-            if done < needed
-            else f"no verdict: fewer than {MIN_REPLICATES} runs with a value for {'; '.join(missing)}"
+def log_values(rows: pd.DataFrame, metric: str) -> pd.Series:
+    values = pd.to_numeric(rows[metric], errors="coerce") if metric in rows else pd.Series(dtype=float)
+    values = values[np.isfinite(values) & (values > 0)]
+    return np.log(values)
+
+
+def contrast(claim: Claim, table: pd.DataFrame, E: float, rate: str) -> tuple[Contrast | None, list[int]]:
+    """The claim's primary contrast over the finished seeds, and the seeds (or beds) per term; None when
+    a term has fewer than MIN_SEEDS."""
+    metric = rate if claim.metric == "rate" else claim.metric
+    if claim.paired:
+        differences, counts = [], []
+        for high, low in claim.terms:
+            a = point_rows(table, high, E).set_index("bed")
+            b = point_rows(table, low, E).set_index("bed")
+            shared = a.index.intersection(b.index)
+            d = (log_values(a.loc[shared], metric) - log_values(b.loc[shared], metric)).dropna()
+            differences += d.tolist()
+            counts.append(len(d))
+        found = paired_contrast(differences) if min(counts) >= MIN_SEEDS else None
+        return found, counts
+    samples = [log_values(point_rows(table, point, E), metric) for point, _ in claim.terms]
+    counts = [len(s) for s in samples]
+    if min(counts) < MIN_SEEDS:
+        return None, counts
+    return linear_contrast(samples, [w for _, w in claim.terms]), counts
+
+
+def verdict_table(claims: list[Claim], table: pd.DataFrame, E: float, rate: str) -> pd.DataFrame:
+    """One row per claim: contrast (log), its 95 % interval over seeds, as a ratio, the three p-values
+    Holm-adjusted within the family, the verdict and the power reached."""
+    rows = []
+    for claim in claims:
+        found, counts = contrast(claim, table, E, rate)
+        row = dict(
+            claim=claim.name,
+            family=claim.family,
+            figure=claim.figure,
+            statement=claim.statement,
+            contrast=claim.contrast_text,
+            metric=rate if claim.metric == "rate" else claim.metric,
+            paper_sign=claim.sign,
+            effect_of_interest=claim.effect,
+            seeds=" ".join(str(n) for n in counts),
         )
-    else:
-        verdict = combined_verdict([test["verdict"] for test in tests])
-    return dict(
-        claim=claim.name, statement=claim.statement, runs_done=done, runs_needed=needed, tests=tests, verdict=verdict
-    )
-
-
-def measured_text(row: dict) -> str:
-    """The tests of a claim row as one table cell: estimate (95 % interval) [replicates], expected sign."""
-    parts = []
-    for test in row["tests"]:
-        if not math.isfinite(test["estimate"]):
-            parts.append(f"{test['text']}: not run")
-            continue
-        replicates = "/".join(str(n) for n in test["replicates"])
-        parts.append(
-            f"{test['text']} = {_number(test['estimate'])} ({_number(test['ci95_low'])} to "
-            f"{_number(test['ci95_high'])}; n {replicates}; paper {test['expected']})"
-        )
-    return "<br>".join(parts) or "–"
-
-
-def claims_table(claims: list[Claim], table: pd.DataFrame) -> pd.DataFrame:
-    rows = [evaluate_claim(claim, table) for claim in claims]
-    return pd.DataFrame(
-        [
-            dict(
-                claim=row["claim"],
-                paper=row["statement"],
-                measured=measured_text(row),
-                verdict=row["verdict"],
-                runs=f"{row['runs_done']}/{row['runs_needed']}",
+        if found is None:
+            row.update(estimate=math.nan, ci95_low=math.nan, ci95_high=math.nan, p_agree=math.nan)
+            row.update(p_disagree=math.nan, p_small=math.nan, power=math.nan)
+        else:
+            interval = found.interval()
+            oriented = Contrast(claim.sign * found.estimate, found.standard_error, found.dof)
+            row.update(estimate=found.estimate, ci95_low=interval.low, ci95_high=interval.high)
+            row.update(
+                p_agree=oriented.p_greater(0.0),
+                p_disagree=oriented.p_less(0.0),
+                p_small=oriented.p_less(claim.effect),
+                power=math.nan,
+                _oriented=oriented,
             )
-            for row in rows
-        ]
-    )
+        rows.append(row)
+    result = pd.DataFrame(rows)
+    for members in result.groupby("family").groups.values():
+        members = list(members)
+        tested = int(result.loc[members, "p_agree"].notna().sum())
+        for column in ("p_agree", "p_disagree", "p_small"):
+            result.loc[members, f"{column}_holm"] = holm(result.loc[members, column].tolist())
+        for index in members:
+            oriented = result.at[index, "_oriented"] if "_oriented" in result else None
+            if isinstance(oriented, Contrast) and tested:
+                effect = result.at[index, "effect_of_interest"]
+                result.at[index, "power"] = oriented.power(effect, ALPHA / tested)
+    result["verdict"] = [verdict(row) for _, row in result.iterrows()]
+    result["ratio"] = np.exp(result["estimate"])
+    result["ratio_ci95_low"], result["ratio_ci95_high"] = np.exp(result["ci95_low"]), np.exp(result["ci95_high"])
+    return result.drop(columns=[c for c in ("_oriented",) if c in result])
+
+
+def verdict(row) -> str:
+    if not math.isfinite(row["p_agree"]):
+        return f"none yet: seeds per term {row['seeds']} (at least {MIN_SEEDS} each)"
+    if row["p_agree_holm"] < ALPHA:
+        return "agrees"
+    if row["p_disagree_holm"] < ALPHA:
+        return "disagrees"
+    if row["p_small_holm"] < ALPHA:
+        return "contradicted"
+    return "inconclusive"
+
+
+# ---------------------------------------------------------------- the stiffness decision
+
+
+def stiffness_table(table: pd.DataFrame, rate: str, energies: tuple[float, ...]) -> pd.DataFrame:
+    """Per shape, E and metric: mean and 95 % interval of the difference from STIFFNESS_REFERENCE_E over
+    seeds (log ratio for rates), the between-seed standard deviation, and whether it agrees: the interval
+    holds zero and the difference is within one between-seed standard deviation."""
+    rows = []
+    for point in STIFFNESS_POINTS:
+        reference = point_rows(table, point, STIFFNESS_REFERENCE_E)
+        for E in energies:
+            rows_E = point_rows(table, point, E)
+            for name, logarithmic in STIFFNESS_METRICS:
+                metric = rate if name == "rate" else name
+                pick = log_values if logarithmic else _plain
+                a, b = pick(rows_E, metric), pick(reference, metric)
+                row = dict(sigma=point.sigma, E=E, metric=metric, scale="log" if logarithmic else "plain")
+                row.update(seeds=len(a), reference_seeds=len(b), mean=_mean(rows_E, metric))
+                if len(a) >= MIN_SEEDS and len(b) >= MIN_SEEDS and E != STIFFNESS_REFERENCE_E:
+                    found = linear_contrast([a, b], [1.0, -1.0])
+                    interval = found.interval()
+                    scatter = math.sqrt((a.var(ddof=1) + b.var(ddof=1)) / 2)
+                    agrees = interval.low <= 0 <= interval.high and abs(found.estimate) <= scatter
+                    row.update(difference=found.estimate, ci95_low=interval.low, ci95_high=interval.high)
+                    row.update(seed_sd=scatter, agrees=agrees)
+                rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _plain(rows: pd.DataFrame, metric: str) -> pd.Series:
+    values = pd.to_numeric(rows[metric], errors="coerce") if metric in rows else pd.Series(dtype=float)
+    return values[np.isfinite(values)]
+
+
+def _mean(rows: pd.DataFrame, metric: str) -> float:
+    values = _plain(rows, metric)
+    return float(values.mean()) if len(values) else math.nan
+
+
+def adopted_stiffness(stiffness: pd.DataFrame, required_seeds: int) -> float | None:
+    """The softest E whose every metric agrees with the reference for every shape, each compared with at
+    least required_seeds seeds on both sides; None until the check has them."""
+    candidates = sorted(e for e in stiffness["E"].unique() if e < STIFFNESS_REFERENCE_E) if len(stiffness) else []
+    for E in candidates:
+        rows = stiffness[stiffness["E"] == E]
+        if len(rows) == 0 or (rows["seeds"] < required_seeds).any() or (rows["reference_seeds"] < required_seeds).any():
+            return None
+        if rows["agrees"].fillna(False).astype(bool).all():
+            return float(E)
+    return STIFFNESS_REFERENCE_E if candidates else None  # no softer E agrees: the reference's own

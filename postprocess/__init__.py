@@ -20,7 +20,7 @@ from .packing import PackingFraction, initial_packing_fraction, settled_bed_box
 from .paraview import write_collection
 from .readers import Frame, read_frames, read_text_dump, read_vtk_dump
 from .repose import ReposeAngle, mean_ci95
-from .velocity import VelocityField, flowing_layer, wall_slip
+from .velocity import VelocityField, sliding_layer, wall_slip
 
 __all__ = [
     "__version__",
@@ -41,7 +41,7 @@ __all__ = [
     "steady_energy_means",
     "steady_window",
     "VelocityField",
-    "flowing_layer",
+    "sliding_layer",
     "wall_slip",
     "PackingFraction",
     "initial_packing_fraction",

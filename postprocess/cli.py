@@ -235,13 +235,13 @@ def build_parser(prog: str = "sqdrum-post") -> argparse.ArgumentParser:
         "--wall-tolerance",
         type=positive_float,
         default=0.2,
-        help="|u - u_solid_body| <= this x wall speed counts as wall-carried (default: 0.2)",
+        help="|u - u_solid_body| <= this x wall speed counts as the flowing layer, carried by the wall (default: 0.2)",
     )
     sub.add_argument(
-        "--core-fraction",
+        "--static-fraction",
         type=positive_float,
         default=0.1,
-        help="|u| < this x wall speed counts as core (default: 0.1)",
+        help="|u| < this x wall speed counts as the static layer (default: 0.1)",
     )
     sub.add_argument(
         "--dt",
@@ -262,7 +262,7 @@ def build_parser(prog: str = "sqdrum-post") -> argparse.ArgumentParser:
         type=positive_float,
         default=DEPTH_THRESHOLDS,
         metavar="F",
-        help="flowing-layer depth where the deviation from solid-body rotation "
+        help="sliding-layer depth where the deviation from solid-body rotation "
         "falls to F x wall speed (default: 0.05 0.1 0.2)",
     )
     sub.add_argument("--csv", metavar="OUT", help="per-cell table")
@@ -342,7 +342,7 @@ def build_parser(prog: str = "sqdrum-post") -> argparse.ArgumentParser:
     dumps_argument(sub)
     sub.add_argument("-o", "--out", required=True, metavar="PVD", help="the collection, e.g. run.pvd (frames in run/)")
     sub.add_argument(
-        "--dt", type=positive_float, help="timestep size in s (default: the dt of run_info.txt beside the dumps)"
+        "--dt", type=positive_float, help="timestep size in s (default: the dt of run_info.json beside the dumps)"
     )
 
     sub = command(
@@ -355,18 +355,24 @@ def build_parser(prog: str = "sqdrum-post") -> argparse.ArgumentParser:
     )
     sub.add_argument("--dumps", nargs="+", required=True, metavar="GLOB", help="dump files or quoted glob")
     sub.add_argument("--out", required=True, help="output directory")
-    sub.add_argument("--rpm", type=float, required=True, help="drum speed, rev/min")
-    sub.add_argument("--sigma", type=float, required=True, help="particle aspect ratio c/a")
-    sub.add_argument("--model", required=True, help="label of the particle model, e.g. superquadric")
+    sub.add_argument(
+        "--run-info",
+        metavar="JSON",
+        help="the run's run_info.json (default: the one beside the dumps); it gives what the options below "
+        "leave out: rpm, sigma, model, dt and the drum radius (D / 2)",
+    )
+    sub.add_argument("--rpm", type=float, help="drum speed, rev/min (default: the run's)")
+    sub.add_argument("--sigma", type=float, help="particle aspect ratio c/a (default: the run's)")
+    sub.add_argument("--model", help="label of the particle model (default: the run's)")
     sub.add_argument("--wall-time", type=float, required=True, metavar="T", help="wall-clock time of the simulation, s")
     sub.add_argument("--t0", type=float, required=True, help="time rotation starts, s")
-    sub.add_argument("--dt", type=positive_float, required=True, help="timestep size, s")
+    sub.add_argument("--dt", type=positive_float, help="timestep size, s (default: the run's)")
     sub.add_argument(
         "--drum-radius",
         type=positive_float,
         metavar="R",
         help="drum inner radius, m: adds C0 of the first frame, the wall-slip ratio and the "
-        "flowing layer to summary.json",
+        "sliding layer to summary.json (default: D / 2 of the run's)",
     )
     sub.add_argument(
         "--fit-window",

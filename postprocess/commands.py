@@ -15,10 +15,11 @@ from .mixing_rate import LACEY_LEVELS, PAPER_I0, PAPER_IF, MixingRateFit, time_t
 from .packing import PackingFraction, settled_bed_box
 from .paraview import write_collection
 from .plots import plot_energy, plot_parameter_study, plot_velocity_field
-from .readers import read_frames
+from .readers import expand_paths, read_frames
 from .report import RunDescription, write_demo_report
 from .repose import ReposeAngle, mean_ci95
-from .velocity import LAYERS, VelocityField, flowing_layer, wall_slip
+from .run_info import beside, positive, read_run_info
+from .velocity import LAYERS, VelocityField, sliding_layer, wall_slip
 
 
 def _note(message: str) -> None:
@@ -205,7 +206,7 @@ def run_velocity(args) -> None:
             axis=args.axis,
             centre=args.centre,
             wall_tolerance=args.wall_tolerance,
-            core_fraction=args.core_fraction,
+            static_fraction=args.static_fraction,
         )
         .run()
         .results
@@ -217,14 +218,14 @@ def run_velocity(args) -> None:
         print(f"{layer} {area:.6g} {area / total:.4f}")
     drum = {"rpm": args.rpm, "radius": args.radius, "axis": args.axis, "centre": args.centre}
     try:
-        layer = flowing_layer(frames, thresholds=args.depth_thresholds, **drum)
+        layer = sliding_layer(frames, thresholds=args.depth_thresholds, **drum)
         print(f"surface_speed_m_per_s {layer.surface_speed:.6g}")
         print(f"zero_velocity_depth_m {layer.zero_velocity_depth:.6g}")
         for threshold, depth in layer.depths.items():
-            print(f"flowing_layer_depth_m {threshold:g} {depth:.6g}")
-        print(f"flowing_layer_angle_deg {layer.angle_deg:.4g}")
+            print(f"sliding_layer_depth_m {threshold:g} {depth:.6g}")
+        print(f"sliding_layer_angle_deg {layer.angle_deg:.4g}")
     except ValueError as err:
-        _note(f"no flowing-layer profile: {err}")
+        _note(f"no sliding-layer profile: {err}")
     try:
         print(f"wall_slip_ratio {wall_slip(frames, **drum)['wall_slip_ratio']:.4g}")
     except ValueError as err:
@@ -264,17 +265,38 @@ def run_plot_parameter(args) -> None:
     plot_parameter_study(table, args.x, args.y, args.out, args.lower, args.upper, args.group)
 
 
+def _recorded_run(args) -> tuple[dict, str]:
+    """The run_info.json that demo-report takes its defaults from: --run-info, else the one beside the
+    dumps (all dumps in one folder); ({}, "") without one."""
+    if args.run_info:
+        return read_run_info(args.run_info), args.run_info
+    found = {path: info for path, info in beside(expand_paths(args.dumps)).items() if info is not None}
+    if len(found) == 1:
+        path, info = next(iter(found.items()))
+        return info, str(path)
+    return {}, ""
+
+
+def run_description(args) -> RunDescription:
+    """demo-report's run: each value from its option, else from the run's run_info.json; a ValueError
+    names what neither gives."""
+    info, source = _recorded_run(args)
+    given = dict(model=args.model, rpm=args.rpm, sigma=args.sigma, dt=args.dt, drum_radius=args.drum_radius)
+    recorded = dict(model=info.get("model"), rpm=info.get("rpm"), sigma=info.get("sigma"), dt=info.get("dt"))
+    recorded["drum_radius"] = 0.5 * info["D"] if isinstance(info.get("D"), int | float) else None
+    values = {key: given[key] if given[key] is not None else recorded[key] for key in given}
+    missing = [key for key in ("model", "rpm", "sigma", "dt") if values[key] is None]
+    if missing:
+        where = f"nor {source} has them" if source else "and no run_info.json is beside the dumps"
+        raise ValueError(f"demo-report: give --{' --'.join(m.replace('_', '-') for m in missing)} ({where})")
+    if args.dt is None:  # the recorded one, checked
+        values["dt"] = positive(info, "dt", source)
+    return RunDescription(wall_time=args.wall_time, t0=args.t0, **values)
+
+
 def run_demo_report(args) -> None:
     frames = read_frames(args.dumps)
-    run = RunDescription(
-        model=args.model,
-        rpm=args.rpm,
-        sigma=args.sigma,
-        wall_time=args.wall_time,
-        dt=args.dt,
-        t0=args.t0,
-        drum_radius=args.drum_radius,
-    )
+    run = run_description(args)
     summary = write_demo_report(
         frames,
         args.out,

@@ -29,47 +29,15 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 from .geometry import orientations, semi_axes_and_blockiness
 from .readers import Frame, expand_paths, read_frames
+from .run_info import RUN_INFO, beside, positive
 from .writers import frame_polydata
 
-RUN_INFO = "run_info.txt"  # written by inputs/lib/drum.in next to its dumps: "dt <s>", "rpm <rpm>", ...
 AXES_ARRAY = "superquadric_axes"
 
 
-def read_run_info(path: str | Path) -> dict[str, str]:
-    """The ``key value`` lines of a run_info.txt."""
-    path = Path(path)
-    info = {}
-    for number, line in enumerate(path.read_text().splitlines(), start=1):
-        if not line.strip():
-            continue
-        words = line.split(maxsplit=1)
-        if len(words) != 2:
-            raise ValueError(f"{path}: line {number}: expected 'key value', got {line.strip()!r}")
-        info[words[0]] = words[1].strip()
-    return info
-
-
-def run_info_dt(path: str | Path) -> float:
-    """The time step recorded in a run_info.txt, s."""
-    text = read_run_info(path).get("dt")
-    if text is None:
-        raise ValueError(f"{path}: no 'dt' line")
-    try:
-        dt = float(text)
-    except ValueError:
-        raise ValueError(f"{path}: dt {text!r} is not a number") from None
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"{path}: dt must be a positive number of seconds, got {text}")
-    return dt
-
-
 def recorded_time_steps(dump_paths: Iterable[Path]) -> dict[Path, float | None]:
-    """The dt of the run_info.txt in each folder of the dumps (None where there is none)."""
-    folders = sorted({Path(path).parent for path in dump_paths})
-    return {
-        folder / RUN_INFO: run_info_dt(folder / RUN_INFO) if (folder / RUN_INFO).exists() else None
-        for folder in folders
-    }
+    """The dt of the run_info.json in each folder of the dumps (None where there is none)."""
+    return {path: None if info is None else positive(info, "dt", path) for path, info in beside(dump_paths).items()}
 
 
 def _recorded_time_step(recorded: dict[Path, float | None]) -> tuple[float, str]:
@@ -128,7 +96,7 @@ def _check_distinct_steps(frames: Sequence[Frame]) -> None:
 def write_collection(dumps: Iterable[str | Path], out: str | Path, dt: float | None = None) -> dict[str, Any]:
     """Write ``out`` (a .pvd) and, in the folder named like it without the suffix, one ``.vtp`` per frame
     of ``dumps`` (paths or glob patterns, text or VTK). ``dt``: s per step, by default the one that the
-    run_info.txt beside the dumps records. Returns pvd, frames, dt, dt_source (the run_info.txt or
+    run_info.json beside the dumps records. Returns pvd, frames, dt, dt_source (the run_info.json or
     "given"), times (s) and notes (arrays that could not be written)."""
     out = Path(out)
     if out.suffix != ".pvd":

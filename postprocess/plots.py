@@ -25,7 +25,7 @@ from .velocity import LAYERS, VelocityFieldResults
 
 SPECIES_COLOURS = ("tab:red", "tab:blue")
 OTHER_COLOUR = "0.6"  # particles outside the two species
-LAYER_COLOURS = {"wall": "tab:orange", "core": "tab:gray", "surface": "tab:cyan", "transition": "white"}
+LAYER_COLOURS = {"flowing": "tab:orange", "static": "tab:gray", "sliding": "tab:cyan", "transition": "white"}
 
 
 def _figure(panels: int = 1, size: tuple[float, float] = (5.5, 4)):

@@ -110,3 +110,80 @@ def pool(table: pd.DataFrame, by: str, metrics: Sequence[str]) -> pd.DataFrame:
                 )
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+# ---------------------------------------------------------------- contrasts, multiplicity and power
+
+
+@dataclass(frozen=True)
+class Contrast:
+    """An estimate with its standard error and degrees of freedom (Student-t)."""
+
+    estimate: float
+    standard_error: float
+    dof: float
+
+    def interval(self, level: float = 0.95) -> Interval:
+        if not (self.dof > 0 and np.isfinite(self.standard_error)):
+            return Interval(self.estimate, float("nan"), float("nan"))
+        half = float(stats.t.ppf(0.5 + level / 2, self.dof) * self.standard_error)
+        return Interval(self.estimate, self.estimate - half, self.estimate + half)
+
+    def p_greater(self, threshold: float = 0.0) -> float:
+        """One-sided p of H0: true value <= threshold (small: the value exceeds it)."""
+        if not (self.dof > 0 and self.standard_error > 0):
+            return float("nan")
+        return float(stats.t.sf((self.estimate - threshold) / self.standard_error, self.dof))
+
+    def p_less(self, threshold: float = 0.0) -> float:
+        """One-sided p of H0: true value >= threshold (small: the value is below it)."""
+        if not (self.dof > 0 and self.standard_error > 0):
+            return float("nan")
+        return float(stats.t.cdf((self.estimate - threshold) / self.standard_error, self.dof))
+
+    def power(self, effect: float, alpha: float) -> float:
+        """Power of the one-sided test p_greater(0) < alpha when the true value is `effect`, with this
+        standard error and these degrees of freedom (noncentral t)."""
+        if not (self.dof > 0 and self.standard_error > 0):
+            return float("nan")
+        critical = stats.t.ppf(1 - alpha, self.dof)
+        return float(stats.nct.sf(critical, self.dof, effect / self.standard_error))
+
+
+def linear_contrast(samples: Sequence[Sequence[float]], weights: Sequence[float]) -> Contrast:
+    """sum_j w_j mean(sample_j) over independent samples, with the standard error of unequal variances
+    and Welch-Satterthwaite degrees of freedom (dof NaN if a sample has fewer than 2 values)."""
+    if len(samples) != len(weights) or not samples:
+        raise ValueError("linear_contrast: one weight per sample")
+    samples = [_finite(s, f"contrast sample {k}") for k, s in enumerate(samples)]
+    estimate = float(sum(w * s.mean() for w, s in zip(weights, samples, strict=True)))
+    if min(s.size for s in samples) < 2:
+        return Contrast(estimate, float("nan"), float("nan"))
+    parts = [w**2 * s.var(ddof=1) / s.size for w, s in zip(weights, samples, strict=True)]
+    variance = float(sum(parts))
+    if variance == 0:
+        return Contrast(estimate, 0.0, float("inf"))
+    dof = variance**2 / sum(p**2 / (s.size - 1) for p, s in zip(parts, samples, strict=True))
+    return Contrast(estimate, float(np.sqrt(variance)), float(dof))
+
+
+def paired_contrast(differences: Sequence[float]) -> Contrast:
+    """The mean of per-block differences (one per shared bed) with its Student-t standard error."""
+    d = _finite(differences, "paired contrast")
+    if d.size < 2:
+        return Contrast(float(d.mean()), float("nan"), float("nan"))
+    return Contrast(float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size)), float(d.size - 1))
+
+
+def holm(p_values: Sequence[float]) -> list[float]:
+    """Holm's step-down adjusted p-values (NaN stays NaN and does not count as a test): the k-th smallest
+    of m is multiplied by m - k + 1, made non-decreasing and capped at 1."""
+    p = np.asarray(p_values, dtype=float)
+    tested = np.flatnonzero(np.isfinite(p))
+    adjusted = np.full(p.shape, np.nan)
+    order = tested[np.argsort(p[tested], kind="stable")]
+    running = 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (len(order) - rank) * p[index]))
+        adjusted[index] = running
+    return adjusted.tolist()

@@ -15,7 +15,7 @@ from .mixing_rate import BOOTSTRAP_SAMPLES, mixing_rate_summary
 from .packing import initial_packing_fraction
 from .plots import plot_cross_sections, plot_energy, plot_lacey
 from .readers import Frame
-from .velocity import flowing_layer, wall_slip
+from .velocity import sliding_layer, wall_slip
 
 
 @dataclass(frozen=True)
@@ -26,15 +26,15 @@ class RunDescription:
     wall_time: float  # s of wall-clock time the simulation took
     dt: float  # s per step
     t0: float  # s, start of rotation
-    drum_radius: float | None = None  # m; enables C0, the wall-slip check and the flowing layer
+    drum_radius: float | None = None  # m; enables C0, the wall-slip check and the sliding layer
 
 
 def _drum_analyses(
     frames: Sequence[Frame], run: RunDescription, axis: str, energy_window, notes: list, out: Path
 ) -> dict:
     """C0 of the first frame (the settled bed, if taken at or before t0) and, over the steady frames
-    (the energy window), the wall-slip ratio and the mid-chord flowing layer (its profile to
-    out/flowing_layer.csv); a part that cannot be computed gives None and a note."""
+    (the energy window), the wall-slip ratio and the mid-chord sliding layer (its profile to
+    out/sliding_layer.csv); a part that cannot be computed gives None and a note."""
     keys = {"initial_packing_fraction": None, "initial_packing_box_m": None}
     first_time = frames[0].step * run.dt - run.t0
     if first_time > 1e-9 * max(run.dt, 1.0):
@@ -54,23 +54,23 @@ def _drum_analyses(
         notes.append(f"wall slip: {err}")
         keys.update(wall_slip_ratio=None, wall_layer_m=None)
     keys.update(
-        surface_speed_m_per_s=None, zero_velocity_depth_m=None, flowing_layer_depth_m=None, flowing_layer_angle_deg=None
+        surface_speed_m_per_s=None, zero_velocity_depth_m=None, sliding_layer_depth_m=None, sliding_layer_angle_deg=None
     )
     try:
-        layer = flowing_layer(steady, run.rpm, run.drum_radius, axis)
+        layer = sliding_layer(steady, run.rpm, run.drum_radius, axis)
     except ValueError as err:
-        notes.append(f"flowing layer: {err}")
+        notes.append(f"sliding layer: {err}")
         return keys
-    layer.profile.to_csv(out / "flowing_layer.csv", index=False, float_format="%.8g")
+    layer.profile.to_csv(out / "sliding_layer.csv", index=False, float_format="%.8g")
     depths = {f"{threshold:g}": depth for threshold, depth in layer.depths.items()}
     for name, depth in [("zero velocity", layer.zero_velocity_depth), *depths.items()]:
         if math.isnan(depth):
-            notes.append(f"flowing layer: the mid-chord profile never reaches the {name} level")
+            notes.append(f"sliding layer: the mid-chord profile never reaches the {name} level")
     keys.update(
         surface_speed_m_per_s=layer.surface_speed,
-        flowing_layer_angle_deg=layer.angle_deg,
+        sliding_layer_angle_deg=layer.angle_deg,
         zero_velocity_depth_m=None if math.isnan(layer.zero_velocity_depth) else layer.zero_velocity_depth,
-        flowing_layer_depth_m={f: None if math.isnan(d) else d for f, d in depths.items()},
+        sliding_layer_depth_m={f: None if math.isnan(d) else d for f, d in depths.items()},
     )
     return keys
 
@@ -94,7 +94,7 @@ def write_demo_report(
     fit_window: float | None = None,
     bootstrap_samples: int = BOOTSTRAP_SAMPLES,
 ) -> dict:
-    """Write lacey.csv, snapshots.png, energy.csv, energy.png, lacey.png, flowing_layer.csv (with a drum
+    """Write lacey.csv, snapshots.png, energy.csv, energy.png, lacey.png, sliding_layer.csv (with a drum
     radius) and summary.json to ``out``.
 
     The files are written in that order; if the mixing-rate fit fails, the

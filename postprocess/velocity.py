@@ -4,29 +4,35 @@ The plane perpendicular to the drum axis is binned into square cells; the
 in-plane particle velocity is averaged per cell over all particles of all
 frames given (a time average; the axial component is ignored).
 
-The paper sees three parts of the bed: a layer next to the drum wall that is
-lifted with it, a (nearly) static layer in the middle of the bed, and a
-surface layer sliding down the free surface.  Each cell is classified from
-its mean velocity u, its centre r (relative to the drum axis) and the wall
-speed U = |ω| R, with ω = 2π rpm / 60 and the solid-body velocity
-u_sb = ω × r (positive rpm: anticlockwise about +axis, right-hand rule):
+The paper (Fig. 9) sees three parts of the bed and names them: the *flowing
+layer* (流动层) next to the drum wall, lifted with it; the *static layer*
+(静态层) in the middle of the bed, nearly at rest; and the *sliding layer*
+(滑动层) running down the free surface.  Each cell is classified from its mean
+velocity u, its centre r (relative to the drum axis) and the wall speed
+U = |ω| R, with ω = 2π rpm / 60 and the solid-body velocity u_sb = ω × r
+(positive rpm: anticlockwise about +axis, right-hand rule):
 
-1. ``core``       |u| < core_fraction · U                     (slow middle)
-2. ``wall``       |u - u_sb| <= wall_tolerance · U            (moves with the wall)
-3. ``surface``    u · u_sb < 0  or  |u| > |u_sb| + wall_tolerance · U
-                  (flows against the rotation / faster than the wall carries it)
+1. ``static``     |u| < static_fraction · U                     (slow middle)
+2. ``sliding``    u · u_sb < 0  or  |u| > |u_sb| + wall_tolerance · U
+                  (runs against the rotation / faster than the wall carries it)
+3. ``flowing``    |u - u_sb| <= wall_tolerance · U            (moves with the wall)
 4. ``transition`` anything else (between layers)
 
-Rules are applied in this order, so a slow cell near the axis counts as core
-even though solid-body rotation there is slow too.  Layer areas are cell
-counts times the cell area.  The tolerances are conventions, not physics:
-:func:`flowing_layer` measures the flowing layer's depth at several of them.
+With ``wall_tolerance`` = inf the three layers part the bed by direction alone:
+sliding against the rotation, flowing with it (a bed that slips on the wall,
+wall-slip ratio well below 1, has no cell within a finite tolerance of u_sb).
+
+Rules are applied in this order, so a slow cell near the axis counts as
+static even though solid-body rotation there is slow too.  Layer areas are
+cell counts times the cell area; :func:`layer_shares` gives each layer's share
+of the bed's samples.  The tolerances are conventions, not physics:
+:func:`sliding_layer` measures the sliding layer's depth at several of them.
 
 Only steady frames should be averaged: callers pick them with
 :func:`energy.steady_window` / :func:`energy.steady_frames` (paper: 3-10 s
 of rotation, else the stated fallback), so the start-up is left out.
 
-**Flowing layer at mid-chord** (:func:`flowing_layer`).  The free surface
+**Sliding layer at mid-chord** (:func:`sliding_layer`).  The free surface
 is a chord of the drum; its perpendicular bisector passes through the drum
 axis, so the mid-chord profile is the line through the axis along the
 surface normal n = (-sin θ, cos θ), θ the mean dynamic angle of repose of the
@@ -69,7 +75,7 @@ from .geometry import equivalent_diameters, plane_axes, require_columns
 from .readers import Frame
 from .repose import ReposeAngle
 
-LAYERS = ("wall", "core", "surface", "transition")
+LAYERS = ("flowing", "static", "sliding", "transition")  # the paper's three and the cells between them
 DEPTH_THRESHOLDS = (0.05, 0.1, 0.2)  # fractions of the wall speed |ω| R
 
 
@@ -87,16 +93,27 @@ def solid_body_velocity(p: np.ndarray, q: np.ndarray, omega: float) -> tuple[np.
 
 
 def classify_layers(
-    p, q, u_p, u_q, omega: float, radius: float, wall_tolerance: float, core_fraction: float
+    p, q, u_p, u_q, omega: float, radius: float, wall_tolerance: float, static_fraction: float
 ) -> np.ndarray:
     """Layer name of each cell (see module docstring); p, q relative to the axis."""
     wall_speed = abs(omega) * radius
     sb_p, sb_q = solid_body_velocity(np.asarray(p), np.asarray(q), omega)
     speed = np.hypot(u_p, u_q)
-    is_core = speed < core_fraction * wall_speed
-    is_wall = np.hypot(u_p - sb_p, u_q - sb_q) <= wall_tolerance * wall_speed
-    is_surface = (u_p * sb_p + u_q * sb_q < 0) | (speed > np.hypot(sb_p, sb_q) + wall_tolerance * wall_speed)
-    return np.select([is_core, is_wall, is_surface], ["core", "wall", "surface"], default="transition")
+    is_static = speed < static_fraction * wall_speed
+    is_flowing = np.hypot(u_p - sb_p, u_q - sb_q) <= wall_tolerance * wall_speed
+    is_sliding = (u_p * sb_p + u_q * sb_q < 0) | (speed > np.hypot(sb_p, sb_q) + wall_tolerance * wall_speed)
+    return np.select([is_static, is_sliding, is_flowing], ["static", "sliding", "flowing"], default="transition")
+
+
+def layer_shares(cells: pd.DataFrame, layers: Sequence[str] | None = None) -> dict[str, float]:
+    """Each layer's share of the particle samples of a velocity field's cells (``samples`` column, as
+    VelocityField's results and its CSV hold them): the part of the bed in each layer. The cells'
+    ``layer`` column, or `layers` (one name per cell) if given."""
+    if cells.empty or cells["samples"].sum() <= 0:
+        raise ValueError("layer shares: the velocity field has no samples")
+    names = cells["layer"] if layers is None else pd.Series(np.asarray(layers), index=cells.index)
+    per_layer = cells["samples"].groupby(names).sum()
+    return {layer: float(per_layer.get(layer, 0) / cells["samples"].sum()) for layer in LAYERS}
 
 
 class VelocityField(FrameAnalysis[VelocityFieldResults]):
@@ -115,7 +132,7 @@ class VelocityField(FrameAnalysis[VelocityFieldResults]):
         axis: str = "z",
         centre: Sequence[float] = (0.0, 0.0),
         wall_tolerance: float = 0.2,
-        core_fraction: float = 0.1,
+        static_fraction: float = 0.1,
         min_samples: int = 1,
     ):
         super().__init__(frames)
@@ -126,7 +143,7 @@ class VelocityField(FrameAnalysis[VelocityFieldResults]):
         self.omega = 2.0 * np.pi * rpm / 60.0
         self.radius, self.cell = radius, cell
         self.centre = np.asarray(centre, float)
-        self.wall_tolerance, self.core_fraction = wall_tolerance, core_fraction
+        self.wall_tolerance, self.static_fraction = wall_tolerance, static_fraction
         self.min_samples = min_samples
 
     def _single_frame(self, frame: Frame) -> pd.DataFrame:
@@ -145,7 +162,7 @@ class VelocityField(FrameAnalysis[VelocityFieldResults]):
         q = (sums["j"].to_numpy() + 0.5) * self.cell
         u_p = sums["sum_p"].to_numpy() / sums["samples"].to_numpy()
         u_q = sums["sum_q"].to_numpy() / sums["samples"].to_numpy()
-        layers = classify_layers(p, q, u_p, u_q, self.omega, self.radius, self.wall_tolerance, self.core_fraction)
+        layers = classify_layers(p, q, u_p, u_q, self.omega, self.radius, self.wall_tolerance, self.static_fraction)
         cells = pd.DataFrame(
             {
                 "p": p + self.centre[0],
@@ -203,7 +220,7 @@ def wall_slip(
 
 
 @dataclass
-class FlowingLayer:
+class SlidingLayer:
     profile: pd.DataFrame  # depth (m, bin centre), up_slope_speed, deviation (m/s), samples
     angle_deg: float  # surface angle used
     surface_speed: float  # m/s down the slope, top bin
@@ -224,7 +241,7 @@ def _first_crossing(depth: np.ndarray, values: np.ndarray, level: float) -> floa
     return float(depth[k - 1] + share * (depth[k] - depth[k - 1]))
 
 
-def flowing_layer(
+def sliding_layer(
     frames: Sequence[Frame],
     rpm: float,
     radius: float,
@@ -234,11 +251,11 @@ def flowing_layer(
     bin_width: float | None = None,
     strip_width: float | None = None,
     thresholds: Sequence[float] = DEPTH_THRESHOLDS,
-) -> FlowingLayer:
-    """Mid-chord velocity profile, flowing-layer depths and surface speed (see the module docstring).
+) -> SlidingLayer:
+    """Mid-chord velocity profile, sliding-layer depths and surface speed (see the module docstring).
     Defaults: bins one volume-equivalent diameter (median particle) high, a strip three wide."""
     if not (radius > 0 and rpm != 0):
-        raise ValueError(f"flowing layer needs a positive radius and non-zero rpm, got radius {radius}, rpm {rpm}")
+        raise ValueError(f"sliding layer needs a positive radius and non-zero rpm, got radius {radius}, rpm {rpm}")
     diameter = float(np.median(equivalent_diameters(frames[0])))
     bin_width = diameter if bin_width is None else bin_width
     strip_width = 3 * diameter if strip_width is None else strip_width
@@ -263,7 +280,7 @@ def flowing_layer(
     )
     table = bins.groupby("k").agg(up=("up", "mean"), dp=("dp", "mean"), dq=("dq", "mean"), samples=("up", "size"))
     if len(table) < 3:
-        raise ValueError(f"flowing layer: {len(table)} occupied bin(s) along the mid-chord line; need at least 3")
+        raise ValueError(f"sliding layer: {len(table)} occupied bin(s) along the mid-chord line; need at least 3")
     # every bin from one empty bin above the highest sample down to the lowest, top first
     table = table.reindex(range(table.index.max() + 1, table.index.min() - 1, -1))
     table["samples"] = table["samples"].fillna(0.0)
@@ -281,10 +298,10 @@ def flowing_layer(
     )
     profile = profile[(profile["depth"] >= 0) & (profile["samples"] > 0)].reset_index(drop=True)
     if len(profile) < 2:
-        raise ValueError("flowing layer: fewer than 2 bins below the bed top")
+        raise ValueError("sliding layer: fewer than 2 bins below the bed top")
     depth = profile["depth"].to_numpy()
     wall_speed = abs(omega) * radius
-    return FlowingLayer(
+    return SlidingLayer(
         profile=profile,
         angle_deg=angle_deg,
         surface_speed=float(-profile["up_slope_speed"].iloc[0]),

@@ -243,9 +243,9 @@ def test_demo_report_writes_finite_summary(drum_run, tmp_path, capsys):
     assert summary["steady_frames"] == 7 and summary["mixing_rate_ci95_method"].startswith("moving-block")
     assert summary["mixing_rate_free_per_s"] > 0 and summary["time_to_M80_s"] < 1.3
     assert summary["revolutions_to_M80"] == pytest.approx(RPM / 60 * summary["time_to_M80_s"], rel=1e-12)
-    # solid-body spin: no slip at the wall, no flowing layer, the surface carried up the slope
+    # solid-body spin: no slip at the wall, no sliding layer, the surface carried up the slope
     assert summary["wall_slip_ratio"] == pytest.approx(1.0, rel=1e-9)
-    assert summary["flowing_layer_depth_m"] == {"0.05": 0.0, "0.1": 0.0, "0.2": 0.0}
+    assert summary["sliding_layer_depth_m"] == {"0.05": 0.0, "0.1": 0.0, "0.2": 0.0}
     assert summary["surface_speed_m_per_s"] < 0
     # C0 of the first frame (before rotation): overlapping ellipsoids, uniform over the half disc of
     # radius R - 3 mm and periodic in z, so N V / (area * length) on average (about 450 particles in the
@@ -319,7 +319,7 @@ def test_analysis_commands_print_tables(drum_run, tmp_path, capsys):
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
     areas = {line.split()[0]: float(line.split()[1]) for line in lines[1 : len(LAYERS) + 1]}
-    assert areas["surface"] == 0.0 and areas["wall"] > 0  # pure solid-body rotation
+    assert areas["sliding"] == 0.0 and areas["flowing"] > 0  # pure solid-body rotation
     assert "averaging all 1 frames" in captured.err
     main(
         [
@@ -341,7 +341,7 @@ def test_analysis_commands_print_tables(drum_run, tmp_path, capsys):
     assert "averaging 7 frames at 0.65-1.3 s of rotation (fallback)" in captured.err
     values = {" ".join(line.split()[:-1]): float(line.split()[-1]) for line in captured.out.splitlines()[5:]}
     assert values["wall_slip_ratio"] == pytest.approx(1.0, rel=1e-3)  # printed with 4 digits
-    assert values["flowing_layer_depth_m 0.1"] == 0.0 and values["surface_speed_m_per_s"] < 0
+    assert values["sliding_layer_depth_m 0.1"] == 0.0 and values["surface_speed_m_per_s"] < 0
     main(["packing", str(last), "--box", "-0.02", "0.02", "-0.03", "-0.01", "0", "0.02"])
     step, value = capsys.readouterr().out.split()
     assert step == "150000" and 0.0 < float(value) < 0.74

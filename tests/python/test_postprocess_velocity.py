@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from postprocess.readers import Frame
-from postprocess.velocity import VelocityField, classify_layers, flowing_layer, wall_slip
+from postprocess.velocity import VelocityField, classify_layers, sliding_layer, wall_slip
 
 RADIUS, RPM, CELL = 0.1, 30.0, 0.01
 OMEGA = 2 * np.pi * RPM / 60
@@ -56,7 +56,7 @@ def test_three_layers_of_a_synthetic_bed_are_found():
     u_q = np.select([surface, core, transition], [0.0, 0.0, 0.5 * solid_q], solid_q)
     field = VelocityField(frames_with_velocity(p, q, u_p, u_q), rpm=RPM, radius=RADIUS, cell=CELL).run().results
 
-    regions = {"surface": surface, "core": core, "transition": transition, "wall": wall}
+    regions = {"sliding": surface, "static": core, "transition": transition, "flowing": wall}
     expected = pd.Series(
         np.select(list(regions.values()), list(regions), "none"),
         index=pd.MultiIndex.from_arrays([np.round(p, 6), np.round(q, 6)]),
@@ -71,12 +71,12 @@ def test_three_layers_of_a_synthetic_bed_are_found():
 
 def test_solid_body_rotation_is_wall_carried_except_slow_centre():
     p, q = cell_centres(lambda p, q: np.hypot(p, q) < RADIUS)
-    layers = classify_layers(p, q, -OMEGA * q, OMEGA * p, OMEGA, RADIUS, wall_tolerance=0.2, core_fraction=0.1)
+    layers = classify_layers(p, q, -OMEGA * q, OMEGA * p, OMEGA, RADIUS, wall_tolerance=0.2, static_fraction=0.1)
     slow = np.hypot(p, q) < 0.1 * RADIUS
-    assert (layers[slow] == "core").all() and (layers[~slow] == "wall").all()
+    assert (layers[slow] == "static").all() and (layers[~slow] == "flowing").all()
     # Reversed drum: the same motion now opposes the rotation wherever it is not slow.
     reversed_layers = classify_layers(p, q, -OMEGA * q, OMEGA * p, -OMEGA, RADIUS, 0.2, 0.1)
-    assert (reversed_layers[slow] == "core").all() and (reversed_layers[~slow] == "surface").all()
+    assert (reversed_layers[slow] == "static").all() and (reversed_layers[~slow] == "sliding").all()
 
 
 def test_velocities_are_averaged_over_particles_and_frames():
@@ -159,27 +159,27 @@ def shear_layer_bed(angle_deg, depth, jump, surface_distance=0.02, count=200000)
     return solid_body - (jump * np.clip(1 - y / depth, 0, None))[:, None] * s, points
 
 
-def test_flowing_layer_of_a_linear_shear_layer_over_a_rigid_core():
+def test_sliding_layer_of_a_linear_shear_layer_over_a_rigid_core():
     """Deviation jump (1 - y/δ) falls to f U at y = δ (1 - f U / jump); the up-slope speed on the mid line,
     ω (h + y) - jump (1 - y/δ), vanishes at y0 = (jump - ω h) / (ω + jump/δ); the top bin's mean down-slope
     speed is jump (1 - w/2δ) - ω (h + w/2). Tolerance: a quarter bin (0.5 mm) for depths, 2 % for speed."""
     angle, depth, jump, h, w = 25.0, 0.02, WALL_SPEED, 0.02, 0.002
     velocity, points = shear_layer_bed(angle, depth, jump, h)
-    layer = flowing_layer([bed_frame(points, velocity)], RPM, RADIUS)
+    layer = sliding_layer([bed_frame(points, velocity)], RPM, RADIUS)
     assert layer.angle_deg == pytest.approx(angle, abs=1.0)
     for threshold, found in layer.depths.items():
         assert found == pytest.approx(depth * (1 - threshold * WALL_SPEED / jump), abs=w / 4), threshold
     assert layer.zero_velocity_depth == pytest.approx((jump - OMEGA * h) / (OMEGA + jump / depth), abs=w / 4)
     assert layer.surface_speed == pytest.approx(jump * (1 - w / (2 * depth)) - OMEGA * (h + w / 2), rel=0.02)
     # the same bed turned the other way round (negative rpm, mirrored): same depths
-    mirrored = flowing_layer([bed_frame(points * [-1, 1], velocity * [-1, 1])], -RPM, RADIUS)
+    mirrored = sliding_layer([bed_frame(points * [-1, 1], velocity * [-1, 1])], -RPM, RADIUS)
     assert mirrored.angle_deg == pytest.approx(-angle, abs=1.0)
     assert mirrored.depths == pytest.approx(layer.depths, abs=w / 4)
 
 
-def test_solid_body_bed_has_no_flowing_layer():
+def test_solid_body_bed_has_no_sliding_layer():
     points, _, _ = drum_bed(100000, 0.02, 0.0)
     solid_body = OMEGA * np.column_stack([-points[:, 1], points[:, 0]])
-    layer = flowing_layer([bed_frame(points, solid_body)], RPM, RADIUS, angle_deg=0.0)
+    layer = sliding_layer([bed_frame(points, solid_body)], RPM, RADIUS, angle_deg=0.0)
     assert all(value == 0.0 for value in layer.depths.values()) and layer.zero_velocity_depth == 0.0
     assert layer.surface_speed < 0  # the top layer moves up the slope with the wall

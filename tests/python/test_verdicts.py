@@ -127,12 +127,12 @@ def test_the_drum_report_becomes_flat_result_keys():
         mixing_rate_free_ci95_iid=None,
         fit_window_s=[0.0, 10.0],
         energy_window_s=[3.0, 10.0],
-        flowing_layer_depth_m={"0.05": 0.01, "0.1": None},
+        sliding_layer_depth_m={"0.05": 0.01, "0.1": None},
         notes=["a", "b"],
     )
     flat = study_analysis.flat_summary(summary)
     assert (flat["ci95_low"], flat["ci95_high"], flat["ci95_iid_low"]) == (0.25, 0.35, 0.28)
     assert flat["free_ci95_iid_low"] is None and flat["fit_window_s"] == 10.0
     assert (flat["energy_window_start_s"], flat["energy_window_end_s"]) == (3.0, 10.0)
-    assert flat["flowing_layer_depth_m_0.05"] == 0.01 and flat["flowing_layer_depth_m_0.1"] is None
+    assert flat["sliding_layer_depth_m_0.05"] == 0.01 and flat["sliding_layer_depth_m_0.1"] is None
     assert flat["notes"] == "a; b" and "mixing_rate_ci95" not in flat

@@ -1,0 +1,134 @@
+"""The repro job list in run order: the stiffness check first, then, once it has chosen E, the minimal
+conclusive set (the four headline claims' points) with as many seeds as the power analysis asks, then
+(for a cluster) the rest of the paper's grid.
+
+Seeds per point: the fewest (at least verdicts.MIN_SEEDS, at most all of repro_jobs.SEEDS) with which
+every headline claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true
+contrast its effect of interest, at the between-seed scatter of the headline statistic that the
+stiffness check measured at the chosen E (a paired claim's per-bed differences taken as uncorrelated:
+sqrt(2) times that scatter). Costs: each shape's measured CPU per particle-step where a kept run has it
+(mk/cost.py otherwise).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from mk import cost, repro_analysis, repro_claims, repro_jobs, verdicts
+from postprocess.replicates import Contrast
+
+POWER = 0.8
+PAPER_SIGMAS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0)
+PAPER_RPMS = (20, 30, 40, 50)
+
+
+def kept_table(kept: Path) -> pd.DataFrame:
+    return repro_analysis.results_table(kept) if any(kept.glob("*/result.json")) else pd.DataFrame()
+
+
+def measured_costs(table: pd.DataFrame) -> dict:
+    """cost.PER_PARTICLE_STEP with each (model, sigma) that has kept runs replaced by their median."""
+    measured = dict(cost.PER_PARTICLE_STEP)
+    if len(table):
+        for (model, sigma), rows in table.groupby(["model", "sigma"]):
+            measured[(model, float(sigma))] = float(rows["cpu_per_particle_step_s"].median())
+    return measured
+
+
+def decision(table: pd.DataFrame) -> tuple[str, float | None]:
+    """(the headline rate statistic, the adopted E or None) from the kept runs."""
+    if table.empty:
+        return "mixing_rate_per_s", None
+    rate, _ = repro_analysis.headline_statistic(table)
+    stiffness = verdicts.stiffness_table(table, rate, (*repro_jobs.STIFFNESS_E, repro_jobs.PAPER_E))
+    return rate, verdicts.adopted_stiffness(stiffness, repro_jobs.STIFFNESS_SEEDS)
+
+
+def seed_scatter(table: pd.DataFrame, rate: str, E: float) -> float:
+    """Pooled between-seed standard deviation of log(rate) over the stiffness points at E."""
+    groups = []
+    for point in repro_claims.STIFFNESS_POINTS:
+        values = verdicts.log_values(verdicts.point_rows(table, point, E), rate)
+        if len(values) >= 2:
+            groups.append(values.to_numpy())
+    dof = sum(len(g) - 1 for g in groups)
+    return math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
+
+
+def claim_power(claim, scatter: float, seeds: int, alpha: float) -> float:
+    if claim.paired:
+        standard_error = math.sqrt(2) * scatter / math.sqrt(seeds * len(claim.terms))
+        dof = seeds * len(claim.terms) - 1
+    else:
+        standard_error = scatter * math.sqrt(sum(w**2 for _, w in claim.terms) / seeds)
+        dof = len(claim.terms) * (seeds - 1)
+    return Contrast(0.0, standard_error, dof).power(claim.effect, alpha)
+
+
+def seeds_for_power(scatter: float) -> int:
+    headline = [c for c in repro_claims.claims() if c.family == repro_claims.HEADLINE]
+    alpha = verdicts.ALPHA / len(headline)
+    for seeds in range(verdicts.MIN_SEEDS, len(repro_jobs.SEEDS) + 1):
+        if all(claim_power(c, scatter, seeds, alpha) >= POWER for c in headline):
+            return seeds
+    return len(repro_jobs.SEEDS)
+
+
+def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> list:
+    """The run order (see the module docstring); grid: the whole paper grid after it, at grid_E, else at
+    the adopted E, else at the stiffness check's reference."""
+    table = kept_table(kept)
+    costs = measured_costs(table)
+
+    def estimate(job):
+        return cost.estimated_cpu_s(job, costs)
+
+    jobs = repro_jobs.cheapest_first(repro_jobs.stiffness_jobs(), estimate)
+    rate, E = decision(table)
+    if E is not None:
+        seeds = seeds_for_power(seed_scatter(table, rate, E))
+        minimal = [
+            repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
+            for p in repro_claims.minimal_points()
+            for k in range(1, seeds + 1)
+        ]
+        jobs += repro_jobs.cheapest_first(minimal, estimate)
+    if grid:
+        E = grid_E or E or repro_claims.STIFFNESS_REFERENCE_E
+        points = [(s, rpm, repro_jobs.PAPER_D) for s in PAPER_SIGMAS for rpm in PAPER_RPMS]
+        points += [(s, 30, d) for s in (1.0, 1.5) for d in repro_jobs.PAPER_DIAMETERS[1:]]
+        jobs += [repro_jobs.drum_job(s, rpm, E, k, d) for s, rpm, d in points for k in range(1, 6)]
+    unique = {}
+    for job in jobs:
+        unique.setdefault(job.name, job)
+    return list(unique.values())
+
+
+def plan_table(jobs: list, kept: Path) -> pd.DataFrame:
+    from mk import spec
+
+    costs = measured_costs(kept_table(kept))
+    rows = []
+    for k, job in enumerate(jobs):
+        v = spec.job_values(job)
+        rows.append(
+            dict(
+                index=k,
+                name=job.name,
+                sigma=v["sigma"],
+                paper_rpm=repro_jobs.paper_rpm(job),
+                rpm=v["rpm"],
+                E=v["E"],
+                dt=spec.time_step(v),
+                simulated_s=spec.simulated_seconds(job),
+                cpu_h=cost.estimated_cpu_s(job, costs) / 3600,
+                done=(kept / job.name / "result.json").exists(),
+            )
+        )
+    table = pd.DataFrame(rows)
+    table["cumulative_cpu_h"] = np.cumsum(table["cpu_h"])
+    return table

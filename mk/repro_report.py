@@ -1,0 +1,121 @@
+"""`python -m mk.repro aggregate`: every table and figure of docs/reproduction.md, from the kept runs
+(docs/repro/runs/) alone. The page's generated parts sit between `<!-- generated:NAME -->` and
+`<!-- /generated:NAME -->`; the prose around them is the page's own.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from mk import repro_analysis, repro_claims, repro_figures, repro_jobs, verdicts
+
+STIFFNESS_ENERGIES = (*repro_jobs.STIFFNESS_E, repro_jobs.PAPER_E)
+
+
+def markdown(table: pd.DataFrame, formats: dict | None = None) -> str:
+    """A GitHub table (pandas' to_markdown) with per-column number formats."""
+    shown = table.copy()
+    for column, form in (formats or {}).items():
+        if column in shown:
+            shown[column] = [
+                form(x) if isinstance(x, float | int) and not isinstance(x, bool) else x for x in shown[column]
+            ]
+    return shown.to_markdown(index=False)
+
+
+def g3(x) -> str:
+    return "–" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.3g}"
+
+
+def percent(x) -> str:
+    return "–" if not math.isfinite(x) else f"{100 * (x - 1):+.0f} %"
+
+
+def cost_table(table: pd.DataFrame) -> pd.DataFrame:
+    """Measured np-2 CPU seconds per particle-step, per model, shape and E (median over its jobs)."""
+    if table.empty:
+        return pd.DataFrame(columns=["model", "sigma", "E", "jobs", "cpu_per_particle_step_s"])
+    grouped = table.groupby(["model", "sigma", "E"])["cpu_per_particle_step_s"]
+    return grouped.agg(jobs="size", cpu_per_particle_step_s="median").reset_index()
+
+
+def blocks(table: pd.DataFrame, rate: str, scatter: pd.DataFrame, stiffness, E, claims_table, costs, figures) -> dict:
+    found = {}
+    cpu_h = table["cpu_time_s"].sum() / 3600 if len(table) else 0.0
+    found["status"] = (
+        f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours (np 2, as recorded).\n"
+        f"- Headline rate statistic: `{rate}` (the least scatter between seeds, table below).\n"
+        + (
+            f"- Adopted stiffness: **E = {E / 1e6:g} MPa** (the softest E that agrees with 100 MPa).\n"
+            if E is not None
+            else "- Adopted stiffness: **not decided yet** (the stiffness check has not finished); no claim has a"
+            " verdict until it is.\n"
+        )
+    )
+    found["statistic"] = markdown(scatter, {"pooled_log_sd": g3})
+    shown = stiffness.copy()
+    if "agrees" in shown:
+        shown["agrees"] = shown["agrees"].map({True: "yes", False: "no"}).fillna("–")
+    found["stiffness"] = markdown(
+        shown, {c: g3 for c in ("E", "mean", "difference", "ci95_low", "ci95_high", "seed_sd")}
+    )
+    claim_columns = ["claim", "figure", "statement", "contrast", "seeds", "ratio", "ratio_ci95_low", "ratio_ci95_high"]
+    claim_columns += ["p_agree_holm", "p_small_holm", "power", "verdict"]
+    if claims_table is None:
+        found["claims"] = "No claim has a verdict yet: the stiffness check has not decided E."
+    else:
+        formats = {c: percent for c in ("ratio", "ratio_ci95_low", "ratio_ci95_high")}
+        formats.update({c: g3 for c in ("p_agree_holm", "p_small_holm", "power")})
+        found["claims"] = markdown(claims_table[claim_columns], formats)
+    runs = table[["name", "rotation_s", "t80_s", "t90_s", rate, "initial_packing_fraction", "angle_of_repose_deg"]]
+    runs = runs.assign(cpu_h=table["cpu_time_s"] / 3600, build=table["build"]) if len(table) else runs
+    found["runs"] = markdown(runs, {c: g3 for c in runs.columns if c not in ("name", "build")})
+    found["cost"] = markdown(costs, {"cpu_per_particle_step_s": g3, "E": g3})
+    found["figures"] = "\n".join(f"![{path.stem}](repro/{path.name})" for path in figures) or "No figure yet."
+    return found
+
+
+def fill_page(page: str, generated: dict) -> str:
+    """The page with each generated block replaced; a ValueError names a block the page lacks."""
+    for name, text in generated.items():
+        pattern = re.compile(rf"(<!-- generated:{name} -->\n).*?(<!-- /generated:{name} -->)", re.S)
+        if not pattern.search(page):
+            raise ValueError(f"the page has no <!-- generated:{name} --> block")
+        page = pattern.sub(lambda m, text=text: m[1] + text.rstrip("\n") + "\n" + m[2], page)
+    return page
+
+
+def aggregate(kept: Path, out: Path, page: Path) -> dict:
+    """Writes results.csv, rate_statistics.csv, stiffness.csv, claims.csv, cost.csv and the figures to out,
+    and the generated blocks of page; returns what it decided (rate statistic, E)."""
+    out.mkdir(parents=True, exist_ok=True)
+    table = repro_analysis.results_table(kept)
+    if table.empty:
+        raise SystemExit(f"repro: no kept runs in {kept}")
+    table.to_csv(out / "results.csv", index=False, float_format="%.6g")
+    rate, scatter = repro_analysis.headline_statistic(table)
+    scatter.to_csv(out / "rate_statistics.csv", index=False, float_format="%.6g")
+    stiffness = verdicts.stiffness_table(table, rate, STIFFNESS_ENERGIES)
+    stiffness.to_csv(out / "stiffness.csv", index=False, float_format="%.6g")
+    E = verdicts.adopted_stiffness(stiffness, repro_jobs.STIFFNESS_SEEDS)
+    claims_table = None
+    if E is not None:
+        claims_table = verdicts.verdict_table(repro_claims.claims(), table, E, rate)
+        claims_table.to_csv(out / "claims.csv", index=False, float_format="%.6g")
+    costs = cost_table(table)
+    costs.to_csv(out / "cost.csv", index=False, float_format="%.6g")
+    figures = repro_figures.write_figures(out, table, rate, E)
+    generated = blocks(table, rate, scatter, stiffness, E, claims_table, costs, figures)
+    page.write_text(fill_page(page.read_text(), generated))
+    return dict(
+        rate=rate,
+        E=E,
+        runs=len(table),
+        figures=[p.name for p in figures],
+        cpu_h=float(np.sum(table["cpu_time_s"]) / 3600),
+    )
