@@ -80,6 +80,7 @@ BASE = dict(
     revolutions=2,
     fill_time=0.4,
     settle_time=0.2,
+    settle_max_time=0.2,  # settled for a fixed 0.2 s, as when its results were measured
     dump_every_s=0.05,
     thermo_every=20000,
     checkpoint_every_s=0.1,

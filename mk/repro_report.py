@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import repro_analysis, repro_claims, repro_figures, repro_jobs, verdicts
+from mk import repro_analysis, repro_claims, repro_figures, repro_jobs, repro_plan, verdicts
 
 STIFFNESS_ENERGIES = (*repro_jobs.STIFFNESS_E, repro_jobs.PAPER_E)
 
@@ -44,7 +44,38 @@ def cost_table(table: pd.DataFrame) -> pd.DataFrame:
     return grouped.agg(jobs="size", cpu_per_particle_step_s="median").reset_index()
 
 
-def blocks(table: pd.DataFrame, rate: str, scatter: pd.DataFrame, stiffness, E, claims_table, costs, figures) -> dict:
+def interval_text(row, logarithmic: bool) -> str:
+    if not math.isfinite(row.get("difference", math.nan)):
+        return "–"
+    if logarithmic:
+        low, mid, high = (math.exp(row[k]) for k in ("ci95_low", "difference", "ci95_high"))
+        return f"{mid:.3f} ({low:.3f}–{high:.3f})"
+    return f"{row['difference']:+.3g} ({row['ci95_low']:+.3g} to {row['ci95_high']:+.3g})"
+
+
+SHORT = {"initial_packing_fraction": "C0", "angle_of_repose_deg": "angle (°)"}
+
+
+def stiffness_display(stiffness: pd.DataFrame) -> pd.DataFrame:
+    """One row per shape and E: seeds, each metric's mean and its change from 100 MPa (a ratio for the
+    rate, a difference otherwise) with the 95 % interval over seeds, and whether all agree."""
+    rows = []
+    for (sigma, E), group in stiffness.groupby(["sigma", "E"], sort=True):
+        row = {"σ": f"{sigma:g}", "E (MPa)": f"{E / 1e6:g}", "seeds": int(group["seeds"].max())}
+        for _, metric in group.iterrows():
+            logarithmic = metric["scale"] == "log"
+            name = SHORT.get(metric["metric"], "rate (1/s)")
+            row[name] = g3(metric["mean"])
+            row[f"{name.split(' ')[0]} {'÷' if logarithmic else '−'} 100 MPa (95 %)"] = interval_text(
+                metric, logarithmic
+            )
+        agrees = group["agrees"] if "agrees" in group else pd.Series(dtype=object)
+        row["agrees"] = "–" if agrees.isna().any() or agrees.empty else ("yes" if agrees.astype(bool).all() else "no")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def blocks(kept: Path, table: pd.DataFrame, rate: str, scatter, stiffness, E, claims_table, costs, figures) -> dict:
     found = {}
     cpu_h = table["cpu_time_s"].sum() / 3600 if len(table) else 0.0
     found["status"] = (
@@ -58,12 +89,7 @@ def blocks(table: pd.DataFrame, rate: str, scatter: pd.DataFrame, stiffness, E, 
         )
     )
     found["statistic"] = markdown(scatter, {"pooled_log_sd": g3})
-    shown = stiffness.copy()
-    if "agrees" in shown:
-        shown["agrees"] = shown["agrees"].map({True: "yes", False: "no"}).fillna("–")
-    found["stiffness"] = markdown(
-        shown, {c: g3 for c in ("E", "mean", "difference", "ci95_low", "ci95_high", "seed_sd")}
-    )
+    found["stiffness"] = markdown(stiffness_display(stiffness))
     claim_columns = ["claim", "figure", "statement", "contrast", "seeds", "ratio", "ratio_ci95_low", "ratio_ci95_high"]
     claim_columns += ["p_agree_holm", "p_small_holm", "power", "verdict"]
     if claims_table is None:
@@ -76,8 +102,34 @@ def blocks(table: pd.DataFrame, rate: str, scatter: pd.DataFrame, stiffness, E, 
     runs = runs.assign(cpu_h=table["cpu_time_s"] / 3600, build=table["build"]) if len(table) else runs
     found["runs"] = markdown(runs, {c: g3 for c in runs.columns if c not in ("name", "build")})
     found["cost"] = markdown(costs, {"cpu_per_particle_step_s": g3, "E": g3})
+    found["plan"] = plan_text(kept, table, rate, E)
     found["figures"] = "\n".join(f"![{path.stem}](repro/{path.name})" for path in figures) or "No figure yet."
     return found
+
+
+def plan_text(kept: Path, table: pd.DataFrame, rate: str, E) -> str:
+    """What the job list holds now and what it still needs (mk/repro_plan.py's estimate)."""
+    plan = repro_plan.plan_table(repro_plan.job_list(kept), kept)
+    left = plan[~plan["done"]]
+    grid = repro_plan.plan_table(repro_plan.job_list(kept, grid=True), kept)
+    lines = [
+        f"- The job list (`python -m mk.repro plan`) holds {len(plan)} jobs: {int(plan['done'].sum())} kept, "
+        f"{len(left)} to run, about {left['cpu_h'].sum():.0f} CPU hours (np 1, measured costs where kept runs"
+        " have them).",
+    ]
+    if E is None:
+        lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
+    else:
+        seeds = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, rate, E))
+        lines.append(
+            f"- The minimal conclusive set runs {seeds} seeds per point at E = {E / 1e6:g} MPa (power analysis)."
+        )
+    grid_left = grid[~grid["done"]]
+    lines.append(
+        f"- With the rest of the paper's grid (`--grid`, 5 seeds per point, the Slurm array): {len(grid)} jobs, "
+        f"about {grid_left['cpu_h'].sum():.0f} CPU hours still to run."
+    )
+    return "\n".join(lines)
 
 
 def fill_page(page: str, generated: dict) -> str:
@@ -110,7 +162,7 @@ def aggregate(kept: Path, out: Path, page: Path) -> dict:
     costs = cost_table(table)
     costs.to_csv(out / "cost.csv", index=False, float_format="%.6g")
     figures = repro_figures.write_figures(out, table, rate, E)
-    generated = blocks(table, rate, scatter, stiffness, E, claims_table, costs, figures)
+    generated = blocks(kept, table, rate, scatter, stiffness, E, claims_table, costs, figures)
     page.write_text(fill_page(page.read_text(), generated))
     return dict(
         rate=rate,

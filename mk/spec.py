@@ -38,7 +38,6 @@ class Job:
         name += f"_{self.label}" if self.label else ""
         return f"{name}_seed{self.replicate}" if self.replicate else name
 
-
     @property
     def rotation_s(self) -> float:
         """Seconds of rotation (drum decks; 0 otherwise)."""

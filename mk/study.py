@@ -26,7 +26,7 @@ from pathlib import Path
 
 from mk import joblist, slurm, study_analysis
 from mk.repro_jobs import PAPER_DIAMETERS
-from mk.spec import REPO, Job
+from mk.spec import REPO, Job, rotation_s
 
 SIGMAS = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]
 RPMS = (20, 30, 40, 50)
@@ -71,10 +71,6 @@ def jobs_for(scale: str) -> list[Job]:
     for job in wanted:  # the same run can serve several studies
         unique.setdefault(job.name, job)
     return list(unique.values())
-
-
-def rotation_s(variables: dict) -> float:
-    return variables["revolutions"] * 60.0 / variables["rpm"]
 
 
 def fit_window_s(job: Job) -> float | None:

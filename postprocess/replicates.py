@@ -1,10 +1,11 @@
-"""Replicate runs: pooled means, differences and trends with 95 % intervals, and the verdict they give.
+"""Replicate runs: pooled means and the contrasts between points, with their intervals over the
+replicates, one-sided tests, Holm's multiplicity correction and power.
 
 Runs of one point (the same deck and variables, different insertion seeds) are independent samples, so
-the interval of a mean is Student-t over the replicates, that of a difference of two points is Welch's
-(unequal variances), and that of a trend is the least-squares slope's over all replicate values. A
-comparison *agrees* with a claimed sign when its whole interval lies on that side of zero, *disagrees*
-when it lies wholly on the other side, and is *inconclusive* otherwise.
+the interval of a mean is Student-t over the replicates; a linear contrast of point means (a difference,
+or a pooled sum over several points) has the unequal-variance standard error with Welch-Satterthwaite
+degrees of freedom; a contrast of points that share their beds is the mean of per-bed differences
+(paired). Verdicts built on these: mk/verdicts.py.
 """
 
 from __future__ import annotations
@@ -18,26 +19,12 @@ from scipy import stats
 
 from .repose import mean_ci95
 
-AGREES, DISAGREES, INCONCLUSIVE = "agrees", "disagrees", "inconclusive"
-
 
 @dataclass(frozen=True)
 class Interval:
     estimate: float
     low: float  # 95 % interval; NaN when the samples cannot give one
     high: float
-
-    def verdict(self, sign: int) -> str:
-        """AGREES if the interval lies wholly on the side of zero ``sign`` (+1 or -1) names, DISAGREES if
-        wholly on the other side, else INCONCLUSIVE (also without an interval)."""
-        if sign not in (1, -1):
-            raise ValueError(f"sign must be +1 or -1, got {sign}")
-        low, high = sorted((sign * self.low, sign * self.high))
-        if low > 0:
-            return AGREES
-        if high < 0:
-            return DISAGREES
-        return INCONCLUSIVE
 
 
 def _finite(values: Sequence[float], what: str) -> np.ndarray:
@@ -50,42 +37,6 @@ def _finite(values: Sequence[float], what: str) -> np.ndarray:
 
 def mean_interval(values: Sequence[float]) -> Interval:
     return Interval(*mean_ci95(values))
-
-
-def difference_interval(a: Sequence[float], b: Sequence[float]) -> Interval:
-    """mean(a) - mean(b) with Welch's 95 % interval (NaN with fewer than 2 values on a side)."""
-    a, b = _finite(a, "difference (first sample)"), _finite(b, "difference (second sample)")
-    estimate = float(a.mean() - b.mean())
-    if a.size < 2 or b.size < 2:
-        return Interval(estimate, float("nan"), float("nan"))
-    if np.ptp(a) == 0 and np.ptp(b) == 0:  # no scatter: the difference is exact
-        return Interval(estimate, estimate, estimate)
-    interval = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
-    return Interval(estimate, float(interval.low), float(interval.high))
-
-
-def slope_interval(x: Sequence[float], y: Sequence[float]) -> Interval:
-    """Least-squares slope dy/dx with its Student-t 95 % interval (n - 2 degrees of freedom); NaN
-    interval with fewer than 3 points."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    keep = np.isfinite(x) & np.isfinite(y)
-    x, y = x[keep], y[keep]
-    if np.unique(x).size < 2:
-        raise ValueError(f"slope: needs at least 2 distinct x values, got {np.unique(x).tolist()}")
-    fit = stats.linregress(x, y)
-    if x.size < 3:
-        return Interval(float(fit.slope), float("nan"), float("nan"))
-    half = float(stats.t.ppf(0.975, x.size - 2) * fit.stderr)
-    return Interval(float(fit.slope), float(fit.slope - half), float(fit.slope + half))
-
-
-def combined_verdict(verdicts: Sequence[str]) -> str:
-    """All comparisons of a claim: DISAGREES if any disagrees, AGREES if all agree, else INCONCLUSIVE."""
-    if not verdicts:
-        raise ValueError("combined_verdict: no comparisons")
-    if DISAGREES in verdicts:
-        return DISAGREES
-    return AGREES if all(v == AGREES for v in verdicts) else INCONCLUSIVE
 
 
 def pool(table: pd.DataFrame, by: str, metrics: Sequence[str]) -> pd.DataFrame:

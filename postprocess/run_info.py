@@ -49,4 +49,7 @@ def run_info_dt(path: str | Path) -> float:
 def beside(dump_paths: Iterable[str | Path]) -> dict[Path, dict | None]:
     """The run_info.json of each folder of the dumps (None where there is none)."""
     folders = sorted({Path(path).parent for path in dump_paths})
-    return {folder / RUN_INFO: read_run_info(folder / RUN_INFO) if (folder / RUN_INFO).exists() else None for folder in folders}
+    return {
+        folder / RUN_INFO: read_run_info(folder / RUN_INFO) if (folder / RUN_INFO).exists() else None
+        for folder in folders
+    }

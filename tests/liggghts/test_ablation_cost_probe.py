@@ -18,6 +18,7 @@ def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_pat
         E=1e7,
         fill_time=0.02,
         settle_time=0.005,
+        settle_max_time=0.005,
         revolutions=0.03,
         checkpoint_every_s=0.01,
         dump_every_s=0.005,

@@ -9,8 +9,19 @@ from conftest import REPO
 INPUTS = REPO / "inputs"
 MESH = REPO / "meshes" / "drum_D100_L20_shell.stl"
 # the drums of tests/liggghts/test_decks.py; a run that passes every check would go on to fill
-DRUM = dict(N=40, D=0.1, L=0.02, mesh=MESH, E=1e7, fill_time=0.02, settle_time=0.005, revolutions=0.01, rpm=40)
-VALIDATION = dict(N=40, fill_time=0.0015, settle_time=0.0005, revolutions=0.0005, rpm=40)
+DRUM = dict(
+    N=40,
+    D=0.1,
+    L=0.02,
+    mesh=MESH,
+    E=1e7,
+    fill_time=0.02,
+    settle_time=0.005,
+    settle_max_time=0.005,
+    revolutions=0.01,
+    rpm=40,
+)
+VALIDATION = dict(N=40, fill_time=0.0015, settle_time=0.0005, settle_max_time=0.0005, revolutions=0.0005, rpm=40)
 PACKING = dict(N=40, W=0.02, H=0.16, fill_time=0.02, settle_time=0.01)
 MODELS = "abl_normal abl_rolling abl_surface abl_tangential addon sphere sphere_addon stock"
 

@@ -1,5 +1,6 @@
 """Every deck in inputs/ runs at tiny scale with np 1 and np 2 and each model value."""
 
+import json
 import re
 import shutil
 
@@ -8,6 +9,7 @@ import pandas as pd
 import pytest
 
 from conftest import REPO
+from postprocess.run_info import read_run_info
 
 INPUTS = REPO / "inputs"
 MESHES = REPO / "meshes"
@@ -21,11 +23,14 @@ TINY_DRUM = dict(
     E=1e7,
     fill_time=0.02,
     settle_time=0.005,
+    settle_max_time=0.005,  # the settle stage as given: a tiny bed is not at rest yet
     revolutions=0.01,
     rpm=40,
     dump_every_s=0.001,
 )
-TINY_VALIDATION = dict(N=40, fill_time=0.0015, settle_time=0.0005, revolutions=0.0005, rpm=40, dump_every_s=0.0001)
+TINY_VALIDATION = dict(
+    N=40, fill_time=0.0015, settle_time=0.0005, settle_max_time=0.0005, revolutions=0.0005, rpm=40, dump_every_s=0.0001
+)
 TINY_PACKING = dict(N=40, W=0.02, H=0.16, fill_time=0.02, settle_time=0.01)
 
 
@@ -54,8 +59,9 @@ def test_drum_periodic_stages_run(liggghts, tmp_path, model, np_ranks):
     assert set(frame["type"]) == {2, 3}, "the colour stage splits the bed into types 2 and 3"
     radius = np.hypot(frame["x"], frame["y"])
     assert radius.max() < 0.05, "particles stay inside the drum"
-    info = dict(line.split(maxsplit=1) for line in (out / "run_info.txt").read_text().splitlines())
-    assert info["model"] == model and int(info["particles"]) == 40
+    info = read_run_info(out)
+    assert info["model"] == model and info["particles"] == 40 and info["N"] == 40 and info["deck"] == "drum_periodic"
+    assert info["rpm"] == 40 and info["dt"] > 0 and info["out"] == str(out)
 
     resumed = liggghts(
         INPUTS / "in.drum_periodic",
@@ -251,3 +257,57 @@ def test_bad_model_choice_is_a_clear_error(liggghts, tmp_path, variables, messag
     )
     assert proc.returncode != 0
     assert message in proc.stdout
+
+
+SETTLING_DRUM = dict(TINY_DRUM, mesh=None, drum_wall="primitive", N=60, fill_time=0.15, revolutions=0.02)
+SETTLING_DRUM.pop("mesh")
+
+
+def test_a_bed_settles_until_at_rest_and_serves_rotations_at_every_rpm(liggghts, tmp_path):
+    """stop_after settle writes the settled bed and its record and stops; the bed settles past settle_time
+    in steps of settle_check_s until the kinetic energy per particle is below rest_ke_ratio x m g r_eq;
+    two rotations at different rpm start from that one bed (-var bed) with the same particles."""
+    bed, slow, fast = tmp_path / "bed", tmp_path / "slow", tmp_path / "fast"
+    settling = dict(SETTLING_DRUM, settle_time=0.005, settle_max_time=0.6, settle_check_s=0.02, rest_ke_ratio=1e-3)
+    proc = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=bed, stop_after="settle", **settling)
+    assert (bed / "settled.restart").exists() and not list(bed.glob("dump.*.txt")), "the bed only"
+    record = json.loads((bed / "bed_info.json").read_text())
+    assert record["particles"] == 60 and record["rest_ke_ratio"] == pytest.approx(1e-3)
+    assert record["at_rest"] == 1 and record["ke_ratio"] < 1e-3, record
+    assert 0.005 < record["settle_time_s"] <= 0.6 + 0.02, "settled on past settle_time, at most its maximum"
+    assert "settle: " in proc.stdout and "WARNING: settle" not in proc.stdout
+    frames = {}
+    for out, rpm in ((slow, 20), (fast, 60)):
+        liggghts(
+            INPUTS / "in.drum_periodic", root=REPO, out=out, bed=bed, start="rotate", **dict(SETTLING_DRUM, rpm=rpm)
+        )
+        assert read_run_info(out)["bed"] == str(bed) and read_run_info(out)["rpm"] == rpm
+        frames[rpm] = sorted_frame(sorted(out.glob("dump.*.txt"))[0])
+    assert np.array_equal(frames[20][["x", "y", "z"]].to_numpy(), frames[60][["x", "y", "z"]].to_numpy()), (
+        "both rotations start from the same settled bed"
+    )
+
+
+def test_a_bed_not_at_rest_by_settle_max_time_is_rotated_with_a_warning(liggghts, tmp_path):
+    out = tmp_path / "out"
+    hurried = dict(SETTLING_DRUM, fill_time=0.02, settle_time=0.005, settle_max_time=0.01, rest_ke_ratio=1e-12)
+    proc = liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, **hurried)
+    assert "WARNING: settle: the bed is not at rest after settle_max_time = 0.01 s" in proc.stdout
+    assert json.loads((out / "bed_info.json").read_text())["at_rest"] == 0
+    assert list(out.glob("dump.*.txt")), "it rotates all the same"
+
+
+@pytest.mark.parametrize(
+    "variables, message",
+    [
+        (dict(settle_max_time=0.001), "settle_max_time must be >= settle_time (got 0.001 < 0.005 s)"),
+        (dict(settle_check_s=0), "settle_check_s must be > 0 s (got 0)"),
+        (dict(rest_ke_ratio="x"), "rest_ke_ratio must be a number (got x)"),
+        (dict(stop_after="mix"), "stop_after mix is not one of: settle rotate"),
+    ],
+)
+def test_bad_settle_inputs_are_named(liggghts, tmp_path, variables, message):
+    proc = liggghts(
+        INPUTS / "in.drum_periodic", check=False, root=REPO, out=tmp_path / "out", **dict(SETTLING_DRUM, **variables)
+    )
+    assert proc.returncode != 0 and message in proc.stdout, proc.stdout[-2000:]

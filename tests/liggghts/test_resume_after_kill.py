@@ -28,6 +28,7 @@ DRUM = dict(
     E=1e7,
     fill_time=0.02,
     settle_time=0.005,
+    settle_max_time=0.005,  # the settle stage as given: a tiny bed is not at rest yet
     rpm=40,
     revolutions=0.08,
     checkpoint_every_s=0.04,

@@ -9,10 +9,10 @@ import pandas as pd
 import pytest
 from scipy.special import erf
 
+from mk import ablation
 from postprocess.readers import Frame
 
 REPO = Path(__file__).resolve().parents[2]
-from mk import ablation
 
 PREFIX = {"tangential": "TANGENTIAL_", "rolling_friction": "ROLLING_", "surface": "SURFACE_"}
 
@@ -201,7 +201,7 @@ def test_analyse_adds_scene_metrics_and_the_rotate_loop_time_to_the_study_result
     job_dir.mkdir()
     for frame in drum_frames():
         write_text_dump(job_dir / f"dump.{frame.step:010d}.txt", [frame])
-    (job_dir / "run_info.txt").write_text(f"dt {DT}\nrpm 30\n")
+    (job_dir / "run_info.json").write_text(json.dumps(dict(schema=1, dt=DT, rpm=30)))
     (job_dir / "log.liggghts").write_text(
         "Loop time of 5 on 1 procs for 1 steps with 800 atoms\n"
         "rotate: from step 0\n"
@@ -227,7 +227,7 @@ def test_analyse_adds_scene_metrics_and_the_rotate_loop_time_to_the_study_result
 
 def test_the_cost_probe_starts_from_the_checkpoint_nearest_the_middle_of_the_rotation(tmp_path):
     job = ablation.jobs()[0]  # 2 revolutions at 40 rpm: 3 s of rotation
-    (tmp_path / "run_info.txt").write_text("dt 1e-3\n")
+    (tmp_path / "run_info.json").write_text(json.dumps(dict(schema=1, dt=1e-3)))
     assert ablation.probe_checkpoint(job, tmp_path) is None
     for step in (300, 1000, 2000, 2900):
         (tmp_path / f"rotating.{step}.restart").write_text("")

@@ -1,8 +1,7 @@
-"""mk/joblist.py: job names, resume points, deck variables, selection, the CPU time of a job over its
-invocations, the Slurm array and the cost estimate (no LIGGGHTS run; fake job folders)."""
+"""mk/joblist.py and mk/spec.py: job names, resume points and shared beds, deck variables, selection,
+the CPU time of a job over its invocations and the time step (no LIGGGHTS run; fake job folders)."""
 
 import json
-import math
 import os
 import shutil
 import signal
@@ -15,23 +14,22 @@ from pathlib import Path
 
 import pytest
 
+from mk import joblist, spec
+
 REPO = Path(__file__).resolve().parents[2]
-from mk import joblist
 
 BURN = "import time\nstart = time.process_time()\nwhile time.process_time() - start < {seconds}: pass\n"
 
 
 def test_a_job_is_named_by_its_deck_its_point_and_its_seed():
-    drum = joblist.Job("rpm", "in.drum_periodic", dict(sigma=1.0, rpm=30, D=0.1, N=300))
+    drum = spec.Job("rpm", "in.drum_periodic", dict(sigma=1.0, rpm=30, D=0.1, N=300))
     assert drum.name == "drum_periodic_sigma1_rpm30_D0.1"  # the demo and paper scales' names
     assert (
-        joblist.Job("rpm", "in.drum_periodic", dict(sigma=0.25, rpm=50, D=0.16), replicate=3).name
+        spec.Job("rpm", "in.drum_periodic", dict(sigma=0.25, rpm=50, D=0.16), replicate=3).name
         == "drum_periodic_sigma0.25_rpm50_D0.16_seed3"
     )
-    assert joblist.Job("packing", "in.packing", dict(sigma=1.5)).name == "packing_sigma1.5"
-    assert (
-        joblist.Job("validation", "in.drum_validation", dict(rpm=40), replicate=1).name == "drum_validation_rpm40_seed1"
-    )
+    assert spec.Job("packing", "in.packing", dict(sigma=1.5)).name == "packing_sigma1.5"
+    assert spec.Job("validation", "in.drum_validation", dict(rpm=40), replicate=1).name == "drum_validation_rpm40_seed1"
 
 
 def test_an_interrupted_drum_job_resumes_from_its_latest_state(tmp_path):
@@ -49,7 +47,7 @@ def test_an_interrupted_drum_job_resumes_from_its_latest_state(tmp_path):
 
 
 def test_the_deck_command_resumes_where_the_folder_stands_and_changes_nothing(tmp_path):
-    job = joblist.Job("fill", "in.drum_periodic", dict(model="addon", sigma=1.5, rpm=30, D=0.12, L=0.02, N=1000))
+    job = spec.Job("fill", "in.drum_periodic", dict(model="addon", sigma=1.5, rpm=30, D=0.12, L=0.02, N=1000))
     (tmp_path / "settled.restart").write_text("")
     (tmp_path / "dump.0000000100.txt").write_text("")
     command = joblist.deck_command(job, tmp_path, 2)
@@ -59,35 +57,33 @@ def test_the_deck_command_resumes_where_the_folder_stands_and_changes_nothing(tm
     assert values["mesh"] == str(tmp_path / "drum_D120_L20_shell.stl")
     assert sorted(path.name for path in tmp_path.iterdir()) == ["dump.0000000100.txt", "settled.restart"]
     cylinder = joblist.deck_command(
-        joblist.Job("x", "in.drum_periodic", dict(job.variables, drum_wall="primitive")), tmp_path, 1
+        spec.Job("x", "in.drum_periodic", dict(job.variables, drum_wall="primitive")), tmp_path, 1
     )
     assert "mesh" not in cylinder, "the analytic drum needs no mesh"
-    packing = joblist.deck_command(joblist.Job("packing", "in.packing", dict(sigma=0.5, model="addon")), tmp_path, 1)
+    packing = joblist.deck_command(spec.Job("packing", "in.packing", dict(sigma=0.5, model="addon")), tmp_path, 1)
     assert "start" not in packing and "mesh" not in packing, "the packing deck has no stages and no mesh"
 
 
 def test_deck_variables_follow_the_includes_of_the_chosen_model():
-    periodic = joblist.deck_variables("in.drum_periodic", dict(model="addon"))
+    periodic = spec.deck_variables("in.drum_periodic", dict(model="addon"))
     assert periodic["N"] == "10000" and periodic["seed"] == "32452843" and periodic["procs"] == "* 1 1"
     assert periodic["checkpoint_every_s"] == "1.0", "declared in lib/drum.in"
     assert periodic["contact_settings"] == "curvatureCapFactor 10", "declared in lib/model_addon.in"
-    assert joblist.deck_variables("in.drum_periodic", dict(model="sphere_addon"))["contact_settings"] == ""
-    assert joblist.deck_variables("in.drum_validation")["dt"] == "1e-6"
-    assert "checkpoint_every_s" not in joblist.deck_variables("in.packing")
+    assert spec.deck_variables("in.drum_periodic", dict(model="sphere_addon"))["contact_settings"] == ""
+    assert spec.deck_variables("in.drum_validation")["dt"] == "1e-6"
+    assert "checkpoint_every_s" not in spec.deck_variables("in.packing")
 
 
 def test_a_variable_the_deck_does_not_declare_is_refused_by_name(tmp_path):
-    job = joblist.Job("rpm", "in.drum_periodic", dict(model="addon", sigma=3, rpm=20, D=0.1, L=0.02, revolution=3))
+    job = spec.Job("rpm", "in.drum_periodic", dict(model="addon", sigma=3, rpm=20, D=0.1, L=0.02, revolution=3))
     with pytest.raises(ValueError, match="in.drum_periodic declares no index variable revolution"):
         joblist.deck_command(job, tmp_path, 1)
     with pytest.raises(ValueError, match="declares no index variable D"):  # the packing box has W, not D
-        joblist.deck_command(
-            joblist.Job("packing", "in.packing", dict(sigma=1, model="sphere_addon", D=0.1)), tmp_path, 1
-        )
+        joblist.deck_command(spec.Job("packing", "in.packing", dict(sigma=1, model="sphere_addon", D=0.1)), tmp_path, 1)
 
 
 def jobs_abc():
-    return [joblist.Job("packing", "in.packing", dict(sigma=s)) for s in (1, 2, 3)]
+    return [spec.Job("packing", "in.packing", dict(sigma=s)) for s in (1, 2, 3)]
 
 
 def parsed(*argv):
@@ -157,7 +153,7 @@ def test_a_job_keeps_the_cpu_time_of_every_invocation(tmp_path, monkeypatch):
     (job_dir / joblist.CPU_SEGMENTS).write_text("1200.5\n")  # an invocation before this test
     calls = []
 
-    def deck(job_, job_dir_, np_ranks, meter):
+    def deck(job_, job_dir_, np_ranks, meter, binary):
         calls.append(np_ranks)
         burn_cpu(0.3)
         if len(calls) == 1:  # the first invocation here is stopped, after its bed settled
@@ -187,7 +183,7 @@ def test_a_job_runs_on_until_lengthen_says_it_is_long_enough_and_reopens_when_it
     job_dir = tmp_path / base.name
     ran = []
 
-    def deck(job_, job_dir_, np_ranks, meter):
+    def deck(job_, job_dir_, np_ranks, meter, binary):
         ran.append(job_.variables["seconds"])
         (job_dir_ / "frames").write_text(str(job_.variables["seconds"]))
         return 100.0
@@ -232,7 +228,7 @@ def test_sigterm_stops_a_job_list_as_ctrl_c_does(tmp_path, monkeypatch):
     """A job list stopped by SIGTERM records the running job's CPU time, as for Ctrl-C (above)."""
     job = jobs_abc()[0]
 
-    def deck(job_, job_dir_, np_ranks, meter):
+    def deck(job_, job_dir_, np_ranks, meter, binary):
         burn_cpu(0.3)
         os.kill(os.getpid(), signal.SIGTERM)
         return 1.0
@@ -290,47 +286,30 @@ def test_job_lists_leave_ranks_unbound_so_side_by_side_jobs_get_a_core_each(monk
     assert joblist.mpi_env()["OMPI_MCA_hwloc_base_binding_policy"] == "core", "the user's choice stays"
 
 
-def test_the_slurm_array_has_one_task_per_job_and_resumes():
-    text = joblist.slurm_script("study.py", "repro", 111, 1, "12:00:00", "/data/results/study/repro")
-    lines = text.splitlines()
-    assert lines[0] == "#!/bin/bash"
-    for line in (
-        "#SBATCH --array=0-110",
-        "#SBATCH --ntasks=1",
-        "#SBATCH --time=12:00:00",
-        f"#SBATCH --chdir={REPO}",
-        "#SBATCH --output=/data/results/study/repro/slurm-%A_%a.out",
-        ".venv/bin/python mk/study.py run-one --scale repro --index $SLURM_ARRAY_TASK_ID --np $SLURM_NTASKS",
-    ):
-        assert line in lines, line
-    assert "# After all tasks: python mk/study.py aggregate --scale repro" in lines
-
-
 def test_the_time_step_is_the_decks_rayleigh_fraction():
     # dt the drum deck ran with (docs/model_reduction_results.csv): spheroids sigma 1.5, E 5 MPa and 100 MPa;
     # spheres at 5 MPa
     for sigma, modulus, dt in ((1.5, 5e6, 1.45025e-05), (1.5, 1e8, 3.24286e-06), (1.0, 5e6, 1.66012e-05)):
-        job = joblist.Job("x", "in.drum_periodic", dict(model="addon", sigma=sigma, E=modulus, rpm=40, D=0.1))
-        assert joblist.time_step(joblist.job_values(job)) == pytest.approx(dt, rel=1e-5)
-    validation = joblist.Job("x", "in.drum_validation", dict(model="addon", rpm=20))
-    assert joblist.time_step(joblist.job_values(validation)) == 1e-6, "the deck's own dt"
+        job = spec.Job("x", "in.drum_periodic", dict(model="addon", sigma=sigma, E=modulus, rpm=40, D=0.1))
+        assert spec.time_step(spec.job_values(job)) == pytest.approx(dt, rel=1e-5)
+    validation = spec.Job("x", "in.drum_validation", dict(model="addon", rpm=20))
+    assert spec.time_step(spec.job_values(validation)) == 1e-6, "the deck's own dt"
 
 
-def test_the_cost_estimate_counts_particles_times_steps():
-    job = joblist.Job(
-        "x",
-        "in.drum_periodic",
-        dict(
-            model="sphere_addon", sigma=1.0, E=5e6, rpm=30, revolutions=5, fill_time=0.4, settle_time=0.2, N=300, D=0.1
-        ),
-    )
-    assert joblist.simulated_seconds(job) == pytest.approx(10.6)
-    steps = -(-10.6 // 1.66012e-05)
-    assert joblist.estimated_cpu_s(job) == pytest.approx(
-        300 * steps * joblist.CPU_PER_PARTICLE_STEP["sphere_addon"], rel=1e-4
-    )
-    packing = joblist.Job("x", "in.packing", dict(model="addon", sigma=1.5, N=1000))
-    assert joblist.simulated_seconds(packing) == pytest.approx(1.5), "fill 1 s and settle 0.5 s, no rotation"
-    assert math.isnan(joblist.estimated_cpu_s(joblist.Job("x", "in.packing", dict(model="stock", sigma=1.5)))), (
-        "no cost measured for stock"
-    )
+def test_a_job_with_a_shared_bed_makes_it_first_then_rotates_it(tmp_path):
+    variables = dict(sigma=1.0, rpm=42, D=0.1, drum_wall="primitive")
+    job = spec.Job("x", "in.drum_periodic", variables, replicate=1, point="drum_a", bed="bed_a")
+    job_dir, bed = tmp_path / job.name, tmp_path / "bed_a"
+    assert joblist.bed_dir(job, job_dir) == bed
+    making = joblist.deck_command(job, job_dir, 1, bed_only=True)
+    assert making[making.index("-log") + 1] == str(bed / "log.liggghts")
+    pairs = {making[k + 1]: making[k + 2] for k, word in enumerate(making) if word == "-var"}
+    assert pairs["out"] == str(bed) and pairs["start"] == "fill" and pairs["stop_after"] == "settle"
+    assert "bed" not in pairs, "the bed run writes its restarts into its own folder"
+    bed.mkdir()
+    (bed / "filled.restart").write_text("")
+    assert joblist.resume_point(job_dir, bed) == "settle", "a filled bed settles on"
+    (bed / "settled.restart").write_text("")
+    rotation = joblist.deck_command(job, job_dir, 1)
+    values = {rotation[k + 1]: rotation[k + 2] for k, word in enumerate(rotation) if word == "-var"}
+    assert values["bed"] == str(bed) and values["out"] == str(job_dir) and values["start"] == "rotate"

@@ -3,6 +3,7 @@
 import json
 import math
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -419,3 +420,62 @@ def test_plot_parameter_writes_png(tmp_path):
                 str(tmp_path / "x.png"),
             ]
         )
+
+
+def test_demo_report_takes_what_it_is_not_given_from_the_runs_run_info(drum_run, tmp_path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(drum_run, run)
+    record = dict(schema=1, model="addon", rpm=RPM, sigma=2, dt=DT, D=2 * (DRUM_RADIUS - 0.001))
+    (run / "run_info.json").write_text(json.dumps(record))
+    main(
+        [
+            "demo-report",
+            "--dumps",
+            str(run / "dump*"),
+            "--out",
+            str(tmp_path / "a"),
+            "--wall-time",
+            "1",
+            "--t0",
+            str(T0),
+        ]
+    )
+    recorded = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert recorded["model"] == "addon" and recorded["rpm"] == RPM and recorded["sigma"] == 2
+    assert recorded["dt"] == DT and recorded["drum_radius_m"] == pytest.approx(DRUM_RADIUS - 0.001)
+    main(
+        [
+            "demo-report",
+            "--dumps",
+            str(run / "dump*"),
+            "--out",
+            str(tmp_path / "b"),
+            "--wall-time",
+            "1",
+            "--t0",
+            str(T0),
+            "--model",
+            "label",
+        ]
+    )
+    assert json.loads((tmp_path / "b" / "summary.json").read_text())["model"] == "label", "an option wins"
+
+
+def test_demo_report_without_a_run_info_names_what_it_needs(drum_run, tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(
+            [
+                "demo-report",
+                "--dumps",
+                str(drum_run / "dump*"),
+                "--out",
+                str(tmp_path),
+                "--wall-time",
+                "1",
+                "--t0",
+                "0",
+                "--rpm",
+                "30",
+            ]
+        )
+    assert "give --model --sigma --dt (and no run_info.json is beside the dumps)" in capsys.readouterr().err

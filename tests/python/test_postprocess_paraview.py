@@ -1,6 +1,7 @@
 """`paraview` command: a .pvd collection of the dumps with each frame's simulated time, and superquadric
 glyphs that VTK's tensor glyph (ParaView's Tensor Glyph filter) draws from the written arrays."""
 
+import json
 import shutil
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
@@ -26,8 +27,8 @@ def copy_dumps(folder: Path, names=VTK_DUMPS, dt: float | None = None) -> list[P
     folder.mkdir(parents=True, exist_ok=True)
     for name in names:
         shutil.copy(FIXTURES / name, folder / name)
-    if dt is not None:  # as inputs/lib/drum.in writes it
-        (folder / "run_info.txt").write_text(f"dt {dt}\nrpm 40\nsigma 1.5\nparticles 2\nmodel addon\n")
+    if dt is not None:  # as inputs/lib/run_info.in writes it
+        (folder / "run_info.json").write_text(json.dumps(dict(schema=1, dt=dt, rpm=40, sigma=1.5, model="addon")))
     return [folder / name for name in names]
 
 
@@ -95,15 +96,17 @@ def test_text_dumps_with_several_frames_become_one_file_per_frame(tmp_path, caps
     "run_info, message",
     [
         (None, "time step of the frames is unknown: give --dt"),
-        ("rpm 40\n", "run_info.txt: no 'dt' line"),
-        ("dt fast\n", "run_info.txt: dt 'fast' is not a number"),
-        ("dt -1e-5\n", "dt must be a positive number of seconds, got -1e-5"),
+        ('{"schema": 1, "rpm": 40}', "run_info.json: no 'dt'"),
+        ('{"schema": 1, "dt": "fast"}', "run_info.json: dt must be a positive number, got 'fast'"),
+        ('{"schema": 1, "dt": -1e-5}', "dt must be a positive number, got -1e-05"),
+        ("dt 1e-5", "run_info.json: not JSON"),
+        ('{"dt": 1e-5}', "run_info.json: schema None, this reader knows 1"),
     ],
 )
 def test_unknown_time_step_is_refused_by_name(tmp_path, capsys, run_info, message):
     copy_dumps(tmp_path)
     if run_info is not None:
-        (tmp_path / "run_info.txt").write_text(run_info)
+        (tmp_path / "run_info.json").write_text(run_info)
     with pytest.raises(SystemExit) as stop:
         main(["paraview", str(tmp_path / "dump10000.superq.vtk"), "-o", str(tmp_path / "out.pvd")])
     assert stop.value.code == 2

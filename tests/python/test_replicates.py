@@ -1,22 +1,14 @@
-"""postprocess.replicates: intervals over replicate runs, against textbook values, and the verdicts."""
+"""postprocess.replicates: intervals and contrasts over replicate runs against textbook values and
+scipy's own tests, Holm's correction against its published example, and power against simulation."""
 
 import math
 
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats
 
-from postprocess.replicates import (
-    AGREES,
-    DISAGREES,
-    INCONCLUSIVE,
-    Interval,
-    combined_verdict,
-    difference_interval,
-    mean_interval,
-    pool,
-    slope_interval,
-)
+from postprocess.replicates import Contrast, holm, linear_contrast, mean_interval, paired_contrast, pool
 
 T_975 = {2: 4.302653, 4: 2.776445}  # Student-t quantiles (tables)
 
@@ -27,52 +19,70 @@ def test_mean_of_three_replicates_has_the_student_t_interval():
     assert interval.high - 2.0 == pytest.approx(T_975[2] / math.sqrt(3), rel=1e-6)
 
 
-def test_welch_difference_of_equal_spread_samples_has_the_pooled_t_interval():
-    interval = difference_interval([1.0, 2.0, 3.0], [4.0, 5.0, 6.0])  # se sqrt(2/3), 4 dof
-    assert interval.estimate == -3.0
-    assert interval.high + 3.0 == pytest.approx(T_975[4] * math.sqrt(2 / 3), rel=1e-6)
+def test_a_difference_of_two_points_is_welchs_test():
+    a, b = [1.0, 2.0, 3.0, 2.5], [4.0, 5.5, 6.0]
+    contrast = linear_contrast([a, b], [1.0, -1.0])
+    welch = stats.ttest_ind(a, b, equal_var=False)
+    interval = welch.confidence_interval(0.95)
+    assert contrast.estimate == pytest.approx(np.mean(a) - np.mean(b))
+    assert contrast.interval().low == pytest.approx(interval.low, rel=1e-9)
+    assert contrast.interval().high == pytest.approx(interval.high, rel=1e-9)
+    assert contrast.dof == pytest.approx(welch.df, rel=1e-9)
+    assert contrast.p_less(0.0) == pytest.approx(welch.pvalue / 2, rel=1e-9), "one-sided: a below b"
 
 
-def test_slope_of_an_exact_line_is_exact_and_noise_widens_it():
-    x = np.array([20.0, 30.0, 40.0, 50.0] * 3)
-    exact = slope_interval(x, 0.01 * x + 0.2)
-    assert exact.estimate == pytest.approx(0.01) and exact.high - exact.low < 1e-8  # rounding only
-    noisy = slope_interval(x, 0.01 * x + 0.2 + np.tile([0.02, -0.02, 0.01, -0.01], 3))
-    assert noisy.low < 0.01 < noisy.high
+def test_equal_spread_samples_give_the_pooled_t_interval():
+    contrast = linear_contrast([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], [1.0, -1.0])  # se sqrt(2/3), 4 dof
+    assert contrast.interval().high + 3.0 == pytest.approx(T_975[4] * math.sqrt(2 / 3), rel=1e-6)
 
 
-def test_an_interval_agrees_only_when_it_lies_wholly_on_the_claimed_side():
-    assert Interval(1.0, 0.5, 1.5).verdict(+1) == AGREES
-    assert Interval(1.0, 0.5, 1.5).verdict(-1) == DISAGREES
-    assert Interval(0.2, -0.1, 0.5).verdict(+1) == INCONCLUSIVE
-    assert Interval(0.2, math.nan, math.nan).verdict(+1) == INCONCLUSIVE
-    with pytest.raises(ValueError, match="sign must be"):
-        Interval(0.0, -1.0, 1.0).verdict(0)
+def test_a_pooled_contrast_weights_each_point():
+    # 0.5 (x + y) - z with sample variances 1, 4, 9 over 3, 3, 3 values: se^2 = 0.25/3 + 1/3 + 9/3
+    x, y, z = [0.0, 1.0, 2.0], [0.0, 2.0, 4.0], [0.0, 3.0, 6.0]
+    contrast = linear_contrast([x, y, z], [0.5, 0.5, -1.0])
+    assert contrast.estimate == pytest.approx(0.5 * (1 + 2) - 3)
+    assert contrast.standard_error == pytest.approx(math.sqrt(0.25 / 3 + 1 / 3 + 9 / 3))
 
 
-def test_a_claim_disagrees_if_any_comparison_does_and_agrees_only_if_all_do():
-    assert combined_verdict([AGREES, AGREES]) == AGREES
-    assert combined_verdict([AGREES, INCONCLUSIVE]) == INCONCLUSIVE
-    assert combined_verdict([AGREES, DISAGREES, INCONCLUSIVE]) == DISAGREES
-    with pytest.raises(ValueError, match="no comparisons"):
-        combined_verdict([])
+def test_a_paired_contrast_is_scipys_paired_t_test():
+    high, low = np.array([1.2, 1.5, 1.1, 1.4]), np.array([1.0, 1.2, 1.0, 1.1])
+    contrast = paired_contrast(high - low)
+    paired = stats.ttest_rel(high, low)
+    assert contrast.p_greater(0.0) == pytest.approx(paired.pvalue / 2, rel=1e-9)
+    assert contrast.interval().low == pytest.approx(paired.confidence_interval(0.95).low, rel=1e-9)
 
 
-def test_single_values_give_estimates_without_intervals():
-    assert math.isnan(mean_interval([2.0]).low)
-    assert math.isnan(difference_interval([2.0], [1.0, 1.5]).low)
-    with pytest.raises(ValueError, match="no finite values"):
-        difference_interval([math.nan], [1.0])
-    with pytest.raises(ValueError, match="2 distinct x values"):
-        slope_interval([1.0, 1.0], [2.0, 3.0])
+def test_too_few_values_give_no_interval_and_no_p_value():
+    contrast = linear_contrast([[1.0], [2.0, 3.0]], [1.0, -1.0])
+    assert math.isnan(contrast.interval().low) and math.isnan(contrast.p_greater())
+    assert math.isnan(paired_contrast([0.1]).standard_error)
+    with pytest.raises(ValueError, match="one weight per sample"):
+        linear_contrast([[1.0, 2.0]], [1.0, -1.0])
 
 
-def test_pool_groups_replicates_and_counts_only_finite_values():
-    table = pd.DataFrame(
-        dict(point=["a", "a", "a", "b", "b"], rate=[1.0, 2.0, 3.0, 5.0, None], other=["x", "y", "z", "u", "v"])
-    )
+def test_holm_matches_its_published_example():
+    # Holm (1979) step-down: p = 0.01, 0.04, 0.03, 0.005 -> 0.03, 0.06, 0.06, 0.02
+    assert holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    adjusted = holm([0.2, math.nan, 0.01])
+    assert adjusted[0] == pytest.approx(0.2) and math.isnan(adjusted[1]) and adjusted[2] == pytest.approx(0.02)
+    assert holm([0.6, 0.7]) == pytest.approx([1.0, 1.0]), "capped at 1"
+
+
+def test_power_is_the_rejection_rate_of_simulated_runs():
+    rng = np.random.default_rng(7)
+    n, sd, effect, alpha = 4, 0.1, 0.15, 0.025
+    design = Contrast(0.0, sd * math.sqrt(2 / n), 2 * (n - 1))  # two points of n seeds, equal spread
+    rejected = 0
+    for _ in range(4000):
+        a, b = rng.normal(effect, sd, n), rng.normal(0.0, sd, n)
+        pooled = math.sqrt((a.var(ddof=1) + b.var(ddof=1)) / 2) * math.sqrt(2 / n)
+        rejected += Contrast(a.mean() - b.mean(), pooled, 2 * (n - 1)).p_greater() < alpha
+    assert rejected / 4000 == pytest.approx(design.power(effect, alpha), abs=0.025)
+
+
+def test_pool_gives_count_mean_and_interval_per_point():
+    table = pd.DataFrame(dict(point=["a", "a", "a", "b"], rate=[1.0, 2.0, 3.0, 5.0]))
     pooled = pool(table, "point", ["rate", "missing"]).set_index("point")
     assert pooled.loc["a", "rate_n"] == 3 and pooled.loc["a", "rate_mean"] == 2.0
-    assert pooled.loc["a", "rate_ci95_high"] == pytest.approx(2.0 + T_975[2] / math.sqrt(3), rel=1e-6)
+    assert pooled.loc["a", "rate_ci95_high"] - 2.0 == pytest.approx(T_975[2] / math.sqrt(3), rel=1e-6)
     assert pooled.loc["b", "rate_n"] == 1 and math.isnan(pooled.loc["b", "rate_ci95_low"])
-    assert "missing_n" not in pooled

@@ -1,0 +1,128 @@
+"""mk/repro_jobs.py: Froude-matched points on shared beds, how long a job rotates, the frozen build and
+what a finished job keeps (no LIGGGHTS run)."""
+
+import json
+import math
+import re
+
+import pandas as pd
+import pytest
+
+from mk import repro_jobs, spec
+
+GRAVITY = 9.81
+
+
+def test_our_half_size_drum_has_the_papers_fill_level_and_froude_number():
+    assert repro_jobs.N == 1000
+    assert (
+        spec.fill_level(1000, 0.10, 0.02)
+        == pytest.approx(spec.fill_level(10000, 0.20, 0.05))
+        == pytest.approx(0.21333, rel=1e-4)
+    )
+    assert spec.fill_level(1000, 0.16, 0.02) == pytest.approx(0.08333, rel=1e-4), "the paper's 8 % at D = 320 mm"
+    # the paper's 30 and 50 rpm in D = 200 mm: w^2 R / g = 0.1006 and 0.2795
+    for paper_rpm, paper_froude, ours in ((30, 0.1006, 42.43), (50, 0.2795, 70.71)):
+        assert (2 * math.pi * paper_rpm / 60) ** 2 * 0.1 / GRAVITY == pytest.approx(paper_froude, rel=1e-3)
+        job = repro_jobs.drum_job(1.5, paper_rpm, 5e6, 1)
+        assert job.variables["rpm"] == pytest.approx(ours, abs=0.005)
+        assert job.froude == pytest.approx(paper_froude, rel=1e-3)
+        assert repro_jobs.paper_rpm(job) == paper_rpm
+
+
+def test_a_point_runs_once_per_seed_and_its_beds_serve_every_rpm():
+    slow, fast = repro_jobs.drum_job(1.5, 30, 5e6, 2), repro_jobs.drum_job(1.5, 50, 5e6, 2)
+    assert (
+        slow.name == "drum_sigma1.5_rpm30_D100mm_E5MPa_seed2" and fast.name == "drum_sigma1.5_rpm50_D100mm_E5MPa_seed2"
+    )
+    assert slow.bed == fast.bed == "bed_sigma1.5_D100mm_E5MPa_seed2", "rpm acts only at rotation"
+    assert slow.variables["seed"] == fast.variables["seed"] == repro_jobs.SEEDS[1]
+    others = [
+        repro_jobs.drum_job(1.0, 30, 5e6, 2),
+        repro_jobs.drum_job(1.5, 30, 2e7, 2),
+        repro_jobs.drum_job(1.5, 30, 5e6, 3),
+    ]
+    assert len({slow.bed, *(job.bed for job in others)}) == 4, "shape, E and seed each make their own bed"
+    wide = repro_jobs.drum_job(1.0, 30, 5e6, 1, paper_diameter=0.32)
+    assert wide.variables["D"] == 0.16 and wide.name == "drum_sigma1_rpm30_D160mm_E5MPa_seed1"
+    assert wide.variables["model"] == "sphere_addon" and slow.variables["model"] == "addon"
+    assert len(set(repro_jobs.SEEDS)) == len(repro_jobs.SEEDS)
+
+
+def test_every_repro_variable_is_declared_by_the_drum_deck(tmp_path):
+    from mk import joblist
+
+    for job in repro_jobs.stiffness_jobs():
+        joblist.deck_command(job, tmp_path / job.name, 1)
+        joblist.deck_command(job, tmp_path / job.name, 1, bed_only=True)
+
+
+def test_the_stiffness_check_has_four_seeds_at_each_e_and_the_paper_stiffness_once():
+    jobs = repro_jobs.stiffness_jobs()
+    counts = pd.Series([(job.variables["sigma"], job.variables["E"]) for job in jobs]).value_counts()
+    assert {key: n for key, n in counts.items()} == {
+        **{(s, e): 4 for s in (1.0, 1.5) for e in (5e6, 2e7, 1e8)},
+        (1.0, 1e9): 1,
+        (1.5, 1e9): 1,
+    }
+    assert {repro_jobs.paper_rpm(job) for job in jobs} == {30}
+
+
+def test_cheap_points_get_two_seeds_before_dear_points_get_more():
+    jobs = [repro_jobs.drum_job(s, 30, 5e6, k) for s in (1.0, 1.5) for k in (1, 2, 3, 4)]
+    price = {1.0: 1.0, 1.5: 3.0}
+    order = [job.name for job in repro_jobs.cheapest_first(jobs, lambda job: price[job.variables["sigma"]])]
+    # keys: sphere seeds 1-2: 1, 3-4: 2; spheroid 1-2: 3, 3-4: 6
+    assert [re.sub(r"drum_sigma([\d.]+)_.*_seed(\d)", r"\1/\2", name) for name in order] == [
+        "1/1",
+        "1/2",
+        "1/3",
+        "1/4",
+        "1.5/1",
+        "1.5/2",
+        "1.5/3",
+        "1.5/4",
+    ]
+
+
+@pytest.fixture
+def curve(monkeypatch):
+    """run_until_reached sees the Lacey curve and checkpoints this dict describes."""
+    state = dict(curve=pd.DataFrame(columns=["time", "lacey"]), checkpoint=0.0)
+    monkeypatch.setattr(repro_jobs, "lacey_curve", lambda job_dir: state["curve"])
+    monkeypatch.setattr(repro_jobs, "last_checkpoint_s", lambda job_dir: state["checkpoint"])
+    return state
+
+
+def rising(end, rate):
+    time = pd.Series([0.05 * k for k in range(int(end / 0.05) + 1)])
+    return pd.DataFrame(dict(time=time, lacey=1 - (1 - time * rate).clip(lower=0)))
+
+
+def test_a_job_rotates_its_minimum_then_on_until_the_lacey_index_reaches_0_9(curve, tmp_path):
+    job = repro_jobs.drum_job(1.0, 30, 5e6, 1)
+    assert repro_jobs.run_until_reached(job, tmp_path) == job, "nothing run yet: its own rotation first"
+    curve["curve"] = rising(10.05, 0.05)  # M = 0.5 at 10 s; the deck ends on a whole frame, past 10 s
+    longer = repro_jobs.run_until_reached(job, tmp_path)
+    assert spec.rotation_s(longer.variables) == pytest.approx(10.05 + repro_jobs.EXTEND_S)
+    curve["curve"] = rising(12.5, 0.08)  # M reaches 0.9 at 11.25 s
+    assert repro_jobs.run_until_reached(job, tmp_path) is None
+    curve["curve"] = rising(repro_jobs.MAX_ROTATION_S, 0.01)
+    assert repro_jobs.run_until_reached(job, tmp_path) is None, "at most MAX_ROTATION_S"
+
+
+def test_a_finished_job_keeps_its_small_outputs_and_its_beds_record(tmp_path):
+    job = repro_jobs.drum_job(1.0, 30, 5e6, 1)
+    job_dir, bed = tmp_path / "run" / job.name, tmp_path / "run" / job.bed
+    job_dir.mkdir(parents=True)
+    bed.mkdir()
+    for name in (*repro_jobs.KEPT, "run_info.json", "dump.0000000000.txt", "rotating.10.restart"):
+        (job_dir / name).write_text("x")
+    (bed / "bed_info.json").write_text(json.dumps(dict(at_rest=1)))
+    (bed / "settled.restart").write_text("x")
+    kept = repro_jobs.keep(job, job_dir, tmp_path / "kept")
+    assert sorted(p.name for p in kept.iterdir()) == sorted([*repro_jobs.KEPT, "run_info.json", "bed_info.json"])
+
+
+def test_the_build_is_named_by_the_commit_of_the_engine_sources():
+    assert re.fullmatch(r"[0-9a-f]{12}(-dirty)?", repro_jobs.build_commit())
