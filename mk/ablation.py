@@ -146,24 +146,9 @@ def jobs() -> list[AblationJob]:
     ]
 
 
-def rotate_runs(log: Path) -> list[tuple[float, int]]:
-    """(loop wall seconds, steps) of each `run` (checkpoint chunk) of the rotate stage in a LIGGGHTS log,
-    after the deck's last "rotate: from step" line; empty without a log or a rotate stage."""
-    text = log.read_text() if log.exists() else ""
-    start = text.rfind("\nrotate: from step")
-    if start < 0:
-        return []
-    return [
-        (float(seconds), int(steps))
-        for seconds, steps in re.findall(
-            r"^Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", text[start:], re.M
-        )
-    ]
-
-
 def rotate_loop_time(log: Path) -> float:
     """Wall seconds of the rotate stage in a LIGGGHTS log (NaN without one)."""
-    runs = rotate_runs(log)
+    runs = joblist.rotate_runs(log)
     return sum(seconds for seconds, _ in runs) if runs else float("nan")
 
 
@@ -245,7 +230,7 @@ def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROB
     end_s = (checkpoint_step(checkpoint) + steps - 0.5) * dt  # the deck rounds the rotation's steps up
     variables = dict(job.variables, revolutions=end_s * job.variables["rpm"] / 60.0, checkpoint_every_s=2 * end_s)
     joblist.run_deck(replace(job, variables=variables), scratch, 1)
-    runs = rotate_runs(scratch / "log.liggghts")
+    runs = joblist.rotate_runs(scratch / "log.liggghts")
     if not runs:
         raise RuntimeError(f"{job.name}: the cost probe ran no rotation; see {scratch}/screen.txt")
     return sum(seconds for seconds, _ in runs) / (sum(count for _, count in runs) * dt)

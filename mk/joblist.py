@@ -17,6 +17,7 @@ import argparse
 import fcntl
 import json
 import os
+import re
 import resource
 import shlex
 import signal
@@ -166,6 +167,21 @@ def run_deck(
 def run_dt(job_dir: Path) -> float:
     """The time step a drum job ran with (the deck records it in run_info.json)."""
     return run_info_dt(job_dir / RUN_INFO)
+
+
+def rotate_runs(log: Path) -> list[tuple[float, int]]:
+    """(loop wall seconds, steps) of each `run` (checkpoint chunk) of the rotate stage in a LIGGGHTS log,
+    after the deck's last "rotate: from step" line; empty without a log or a rotate stage."""
+    text = log.read_text() if log.exists() else ""
+    start = text.rfind("\nrotate: from step")
+    if start < 0:
+        return []
+    return [
+        (float(seconds), int(steps))
+        for seconds, steps in re.findall(
+            r"^Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", text[start:], re.M
+        )
+    ]
 
 
 # ---------------------------------------------------------------- CPU time

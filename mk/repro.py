@@ -3,8 +3,9 @@
     python -m mk.repro list                       the jobs in run order
     python -m mk.repro plan [-o plan.csv]         with estimated CPU hours and the running total
     python -m mk.repro run --np 2 [--until TIME]  runs what is not finished, in order (niced by the caller)
-    python -m mk.repro run-one --index K --np 1   one job (a Slurm array task)
+    python -m mk.repro run-one --index K --np 1   one job, by its index in `list`
     python -m mk.repro slurm -o repro.sbatch      the list as a Slurm array
+    python -m mk.repro cost-probe --np 2          each planned shape's cost on one short rotation
     python -m mk.repro aggregate                  tables, verdicts and figures from docs/repro/runs alone
 
 Jobs run in results/repro/<job>/ (dumps and restarts, not tracked), their shared beds in
@@ -20,11 +21,12 @@ import os
 import time
 from pathlib import Path
 
-from mk import cost, joblist, repro_jobs, repro_plan, repro_report, slurm
+from mk import cost, joblist, repro_cost_probe, repro_jobs, repro_plan, repro_report, slurm
 from mk.spec import REPO
 
 RESULTS = REPO / "results" / "repro"
 KEPT = REPO / "docs" / "repro" / "runs"
+COST_PROBE = repro_plan.COST_PROBE
 PARALLEL_EFFICIENCY = 0.9  # wall time at np ranks: CPU time / (np x this); np 2 on 1000 particles
 
 
@@ -47,8 +49,9 @@ def fits(job, np_ranks: int, until: float) -> bool:
 
 
 def main(argv=None) -> None:
-    parser, subs = joblist.job_list_parser(__doc__, default_np=2, extra_commands=("plan", "slurm"))
+    parser, subs = joblist.job_list_parser(__doc__, default_np=2, extra_commands=("plan", "slurm", "cost-probe"))
     subs["plan"].add_argument("-o", "--output", help="also write the table as CSV here")
+    subs["cost-probe"].add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     subs["run"].add_argument("--until", help="start only jobs estimated to finish before this time (ISO or HH:MM)")
     subs["slurm"].add_argument("--ntasks", type=int, default=1, help="MPI ranks per array task (default 1)")
     subs["slurm"].add_argument("--time", default="48:00:00")
@@ -96,6 +99,10 @@ def main(argv=None) -> None:
             print(f"repro: {job.name}: kept in {os.path.relpath(kept, REPO)}", flush=True)
 
         joblist.run_command(parser, args, jobs, RESULTS, run_one, "repro")
+    elif args.command == "cost-probe":
+        binary, _ = repro_jobs.frozen_binary(RESULTS)
+        joblist.stop_on_sigterm()
+        repro_cost_probe.run(RESULTS, COST_PROBE, repro_plan.kept_table(KEPT), args.np, binary)
     elif args.command == "slurm":
         RESULTS.mkdir(parents=True, exist_ok=True)
         options = "--grid" + (f" --grid-E {args.grid_E:g}" if args.grid_E else "") if args.grid else ""

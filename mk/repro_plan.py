@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import cost, repro_analysis, repro_claims, repro_jobs, verdicts
+from mk import cost, repro_analysis, repro_claims, repro_jobs, spec, verdicts
 from postprocess.replicates import Contrast
 
 POWER = 0.8
@@ -30,9 +30,16 @@ def kept_table(kept: Path) -> pd.DataFrame:
     return repro_analysis.results_table(kept) if any(kept.glob("*/result.json")) else pd.DataFrame()
 
 
-def measured_costs(table: pd.DataFrame) -> dict:
-    """cost.PER_PARTICLE_STEP with each (model, sigma) that has kept runs replaced by their median."""
+COST_PROBE = spec.REPO / "docs" / "repro" / "cost_probe.csv"
+
+
+def measured_costs(table: pd.DataFrame, probes: Path = COST_PROBE) -> dict:
+    """cost.PER_PARTICLE_STEP with each (model, sigma) that a cost probe measured, then each that has
+    kept runs, replaced by those measurements (the kept runs' median)."""
     measured = dict(cost.PER_PARTICLE_STEP)
+    if probes.exists():
+        for _, row in pd.read_csv(probes).iterrows():
+            measured[(row["model"], float(row["sigma"]))] = float(row["cpu_per_particle_step_s"])
     if len(table):
         for (model, sigma), rows in table.groupby(["model", "sigma"]):
             measured[(model, float(sigma))] = float(rows["cpu_per_particle_step_s"].median())

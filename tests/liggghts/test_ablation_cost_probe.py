@@ -38,7 +38,7 @@ def test_cost_probe_times_the_steps_asked_for_from_the_middle_checkpoint(tmp_pat
     cost = ablation.probe_cost(job, job_dir, scratch, steps=200)
     log = (scratch / "log.liggghts").read_text()
     assert f"rotate: from step {checkpoint.name.split('.')[1]}" in log and "fill:" not in log
-    runs = ablation.rotate_runs(scratch / "log.liggghts")
+    runs = ablation.joblist.rotate_runs(scratch / "log.liggghts")
     ran = sum(steps for _, steps in runs)
     frame = math.ceil(tiny["dump_every_s"] / dt)
     assert 200 <= ran < 200 + frame, "the steps asked for, rounded up to the next dumped step"

@@ -244,9 +244,10 @@ def test_rotate_runs_reads_the_loop_times_and_steps_of_the_rotate_stage_only(tmp
         "Loop time of 7.5 on 1 procs for 3000 steps with 300 atoms\n"
         "Loop time of 2.5 on 2 procs for 1000 steps with 300 atoms\n"
     )
-    assert ablation.rotate_runs(log) == [(7.5, 3000), (2.5, 1000)]
+    assert ablation.joblist.rotate_runs(log) == [(7.5, 3000), (2.5, 1000)]
     assert ablation.rotate_loop_time(log) == 10.0
-    assert ablation.rotate_runs(tmp_path / "missing.log") == [] and np.isnan(ablation.rotate_loop_time(tmp_path / "x"))
+    assert ablation.joblist.rotate_runs(tmp_path / "missing.log") == []
+    assert np.isnan(ablation.rotate_loop_time(tmp_path / "x"))
 
 
 def test_paired_costs_time_the_reference_and_the_job_back_to_back_in_alternating_order(monkeypatch, tmp_path):

@@ -126,3 +126,19 @@ def test_a_finished_job_keeps_its_small_outputs_and_its_beds_record(tmp_path):
 
 def test_the_build_is_named_by_the_commit_of_the_engine_sources():
     assert re.fullmatch(r"[0-9a-f]{12}(-dirty)?", repro_jobs.build_commit())
+
+
+def test_the_cost_probe_measures_each_planned_shape_once(tmp_path):
+    from mk import repro_cost_probe, repro_plan
+
+    measured = pd.DataFrame(dict(sigma=[1.0, 1.5]))
+    assert sorted(repro_cost_probe.unmeasured_shapes(measured)) == [0.5, 0.75, 3.0]
+    probes = tmp_path / "probe.csv"
+    pd.DataFrame(
+        [dict(model="addon", sigma=3.0, E=5e6, np=2, steps=10, loop_s=1.0, cpu_per_particle_step_s=2e-5)]
+    ).to_csv(probes, index=False)
+    costs = repro_plan.measured_costs(pd.DataFrame(), probes)
+    assert (
+        costs[("addon", 3.0)] == 2e-5
+        and costs[("sphere_addon", 1.0)] == repro_plan.cost.PER_PARTICLE_STEP[("sphere_addon", 1.0)]
+    )
