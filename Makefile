@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study ablation ablation-cost test lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts demo study repro ablation ablation-cost test lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -59,10 +59,16 @@ MODEL ?= addon
 demo: liggghts
 	NP=$(NP) MODEL=$(MODEL) PYTHON=$(PYTHON) sh mk/demo.sh results/demo
 
-# The paper's sweeps as a resumable job list; SCALE=demo|paper, NP ranks.
+# The paper's sweeps with stock's laws as a resumable job list; SCALE=demo|paper, NP ranks.
 SCALE ?= demo
 study: liggghts
 	$(PYTHON) mk/study.py run --scale $(SCALE) --np $(NP)
+
+# The paper's claims with its own model (docs/reproduction.md): runs what is not kept in docs/repro/runs,
+# niced, NP ranks per job; then rebuilds docs/reproduction.md and docs/repro/ from the kept runs.
+repro: liggghts
+	nice -n 19 $(PYTHON) -m mk.repro run --np $(NP)
+	$(PYTHON) -m mk.repro aggregate
 
 # Ablation and model reduction on the demo drum (mk/ablation.py): runs what is not finished, one np-1 job
 # at a time, niced, then aggregates docs/ablation_results.csv, docs/model_reduction_results.csv and

@@ -122,15 +122,27 @@ def results_table(kept: Path) -> pd.DataFrame:
     return pd.DataFrame([job_metrics(folder) for folder in folders])
 
 
+def stiffness_check_runs(table: pd.DataFrame) -> pd.DataFrame:
+    """The kept runs of the stiffness check (its shapes at its rpm in our base drum, every E)."""
+    if table.empty:
+        return table
+    shapes = table["sigma"].isin(repro_jobs.STIFFNESS_SIGMAS)
+    return table[
+        shapes & np.isclose(table["paper_rpm"], repro_jobs.STIFFNESS_RPM) & np.isclose(table["D"], repro_jobs.D)
+    ]
+
+
 def headline_statistic(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
-    """The rate statistic with the least scatter between seeds: per statistic, the pooled standard
-    deviation of its logarithm within points (points with at least two seeds). Returns the choice and
-    the table it was chosen from (statistic, points, seeds, pooled log SD)."""
+    """The rate statistic with the least scatter between seeds, from the stiffness check's runs alone (so
+    that the choice is made once, before any claim's runs, and does not move with them): per statistic,
+    the pooled standard deviation of its logarithm within points (points with at least two seeds).
+    Returns the choice and the table it was chosen from (statistic, points, seeds, pooled log SD)."""
+    table = stiffness_check_runs(table)
     rows = []
     for name in RATE_STATISTICS:
-        values = table[["point", name]].replace([np.inf, -np.inf], np.nan).dropna()
-        values = values[values[name] > 0]
-        groups = [np.log(g[name].to_numpy()) for _, g in values.groupby("point") if len(g) >= 2]
+        values = table[["point", name]].replace([np.inf, -np.inf], np.nan).dropna() if len(table) else table
+        values = values[values[name] > 0] if len(values) else values
+        groups = [np.log(g[name].to_numpy()) for _, g in values.groupby("point") if len(g) >= 2] if len(values) else []
         dof = sum(len(g) - 1 for g in groups)
         pooled = math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
         rows.append(dict(statistic=name, points=len(groups), seeds=sum(len(g) for g in groups), pooled_log_sd=pooled))

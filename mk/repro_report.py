@@ -80,7 +80,8 @@ def blocks(kept: Path, table: pd.DataFrame, rate: str, scatter, stiffness, E, cl
     cpu_h = table["cpu_time_s"].sum() / 3600 if len(table) else 0.0
     found["status"] = (
         f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours (np 2, as recorded).\n"
-        f"- Headline rate statistic: `{rate}` (the least scatter between seeds, table below).\n"
+        f"- Headline rate statistic: `{rate}` (the least scatter between seeds in the stiffness check's runs, table"
+        " below; it stays as chosen once the check has all its seeds).\n"
         + (
             f"- Adopted stiffness: **E = {E / 1e6:g} MPa** (the softest E that agrees with 100 MPa).\n"
             if E is not None

@@ -22,6 +22,7 @@ from postprocess.readers import read_frames
 from postprocess.replicates import pool
 from postprocess.report import RunDescription, write_demo_report
 
+SCHEMA_VERSION = 1  # result.json's layout for the study and ablation lists: the job's -var values and flat metrics
 POOLED = [
     "mixing_rate_per_s",
     "final_lacey",
@@ -64,7 +65,7 @@ def flat_summary(summary: dict) -> dict:
 def analyse(job: Job, job_dir: Path, wall_time: float, fit_window: float | None) -> dict:
     """A finished job's result.json: its variables, and the packing fraction of its bed or the drum
     report of its rotation (R_m fitted over fit_window seconds)."""
-    result = dict(job.variables, study=job.study, name=job.name, wall_time_s=wall_time)
+    result = dict(job.variables, schema_version=SCHEMA_VERSION, study=job.study, name=job.name, wall_time_s=wall_time)
     v = spec.job_values(job)
     if job.deck == "in.packing":
         frame = read_frames([job_dir / "bed.txt"])[0]

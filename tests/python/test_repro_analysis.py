@@ -55,14 +55,22 @@ def test_the_headline_statistic_is_the_one_with_the_least_scatter_between_seeds(
             rows.append(
                 dict(
                     point=point,
+                    sigma=1.0 if point == "a" else 1.5,
+                    paper_rpm=30,
+                    D=0.1,
                     mixing_rate_per_s=level * noisy,
                     tau_rate_per_s=level * steady,
                     inverse_t90_per_s=level * noisy**2,
                     inverse_t80_per_s=math.nan if k == 0 else level * noisy,
                 )
             )
-    choice, scatter = repro_analysis.headline_statistic(pd.DataFrame(rows))
+    table = pd.DataFrame(rows)
+    choice, scatter = repro_analysis.headline_statistic(table)
     assert choice == "tau_rate_per_s"
+    claim_runs = table.assign(sigma=3.0, tau_rate_per_s=table["mixing_rate_per_s"] * [1, 9, 1, 9, 1, 9])
+    assert repro_analysis.headline_statistic(pd.concat([table, claim_runs]))[1].equals(scatter), (
+        "chosen from the stiffness check's runs alone"
+    )
     sd = scatter.set_index("statistic")["pooled_log_sd"]
     assert sd["tau_rate_per_s"] == pytest.approx(np.log([1.0, 1.02, 0.99]).std(ddof=1), rel=1e-9)
     assert scatter.set_index("statistic").loc["inverse_t80_per_s", "seeds"] == 4, "NaN values are left out"
