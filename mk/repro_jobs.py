@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import subprocess
 from dataclasses import replace
@@ -193,13 +194,19 @@ def frozen_binary(folder: Path) -> tuple[Path, str]:
 
 def keep(job: Job, job_dir: Path, kept_root: Path) -> Path:
     """Copies the job's small outputs (KEPT, its run_info.json and its bed's bed_info.json) to
-    kept_root/<job name>/, which the repository tracks; returns that folder."""
+    kept_root/<job name>/, which the repository tracks, whole or not at all (gathered beside it, then
+    renamed), and returns that folder."""
     target = kept_root / job.name
-    target.mkdir(parents=True, exist_ok=True)
+    gathering = kept_root.parent / f".keeping-{job.name}"
+    shutil.rmtree(gathering, ignore_errors=True)
+    gathering.mkdir(parents=True)
     shared = joblist.bed_dir(job, job_dir) or job_dir
     for source in [job_dir / name for name in (*KEPT, *KEPT_FROM_RUN)] + [shared / n for n in KEPT_FROM_BED]:
         if source.exists():
-            shutil.copy2(source, target / source.name)
+            shutil.copy2(source, gathering / source.name)
+    shutil.rmtree(target, ignore_errors=True)
+    kept_root.mkdir(parents=True, exist_ok=True)
+    os.replace(gathering, target)
     return target
 
 
