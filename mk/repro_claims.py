@@ -44,6 +44,11 @@ class Claim:
     sign: int = 1  # +1: the paper says the contrast is positive
     contrast_text: str = ""
 
+    @property
+    def stiffness(self) -> str:
+        """Which choice of E its runs use: ENERGY for the kinetic-energy claims, else MIXING."""
+        return ENERGY if self.metric in ENERGY_METRICS else MIXING
+
     def points(self) -> tuple[Point, ...]:
         found = []
         for term in self.terms:
@@ -55,7 +60,7 @@ class Claim:
 
 PROLATE_PEAK, OBLATE_PEAK = 1.5, 0.75
 SPHEROIDS = (0.5, 3.0)  # Fig. 6c
-MIXING = (1.0, 0.5, 0.75, 1.5, 3.0)  # the minimal set's shapes at 30 rpm
+MIXING_SHAPES = (1.0, 0.5, 0.75, 1.5, 3.0)  # the shapes at 30 rpm
 
 
 def claims() -> list[Claim]:
@@ -104,7 +109,7 @@ def claims() -> list[Claim]:
             contrast_text="log R at 8 % − log R at 21 %, mean of σ 1 and 1.5, 30 rpm",
         ),
     ]
-    spheroids = [Point(s) for s in MIXING if s != 1.0]
+    spheroids = [Point(s) for s in MIXING_SHAPES if s != 1.0]
     shape_terms = tuple((p, 1 / len(spheroids)) for p in spheroids) + ((sphere, -1.0),)
     rpm_pairs = headline[2].terms
     secondary = [
@@ -210,14 +215,27 @@ def claims() -> list[Claim]:
 
 STIFFNESS_POINTS = tuple(Point(sigma, repro_jobs.STIFFNESS_RPM) for sigma in repro_jobs.STIFFNESS_SIGMAS)
 STIFFNESS_REFERENCE_E = 1e8  # the decks' stiffness, at which the model-reduction study found E_r unbiased
-# what the choice of E must keep: the metric and whether it is compared on the log scale
-STIFFNESS_METRICS = (("rate", True), ("initial_packing_fraction", False), ("angle_of_repose_deg", False))
+MIXING, ENERGY = "mixing", "energy"  # the two choices of E: for the mixing and bed claims, for the energy claims
+# what each choice of E must keep: the metric, whether it is compared on the log scale, and the choice
+STIFFNESS_METRICS = (
+    ("rate", True, MIXING),
+    ("initial_packing_fraction", False, MIXING),
+    ("angle_of_repose_deg", False, MIXING),
+    ("mean_translational_energy_J", True, ENERGY),
+    ("mean_rotational_energy_J", True, ENERGY),
+)
+ENERGY_METRICS = {name for name, _, kind in STIFFNESS_METRICS if kind == ENERGY}
+
+
+def claim_points(family: str, stiffness: str) -> list[Point]:
+    """The points of a family's claims that run at one choice of E, the base drum at 30 rpm first."""
+    found = []
+    for claim in claims():
+        if claim.family == family and claim.stiffness == stiffness:
+            found += [point for point in claim.points() if point not in found]
+    return sorted(found, key=lambda p: (p.paper_rpm != 30 or p.paper_D != PAPER_D, p.paper_D, p.paper_rpm))
 
 
 def minimal_points() -> list[Point]:
-    """The points of the four headline claims, the mixing shapes first, in run order."""
-    found = []
-    for claim in claims():
-        if claim.family == HEADLINE:
-            found += [point for point in claim.points() if point not in found]
-    return sorted(found, key=lambda p: (p.paper_rpm != 30 or p.paper_D != PAPER_D, p.paper_D, p.paper_rpm))
+    """The minimal conclusive set: the points of the four headline claims."""
+    return claim_points(HEADLINE, MIXING)

@@ -13,6 +13,7 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from mk.repro_claims import ENERGY, MIXING
 from postprocess.replicates import mean_interval
 
 LABELS = {
@@ -32,6 +33,9 @@ LABELS = {
     "sigma": "aspect ratio σ",
     "E": "Young's modulus E (Pa)",
 }
+
+
+GROUP_NAMES = {"sigma": "σ", "paper_rpm": "rpm"}
 
 
 def pooled(table: pd.DataFrame, x: str, metric: str, group: str) -> pd.DataFrame:
@@ -64,7 +68,7 @@ def draw(ax, table: pd.DataFrame, x: str, metric: str, group: str, paper: str, l
             yerr=np.vstack([below, above]),
             marker="o",
             capsize=3,
-            label=f"{group} {key:g} (seeds {seeds})",
+            label=f"{GROUP_NAMES.get(group, group)} {key:g} (seeds {seeds})",
         )
     if logx:
         ax.set_xscale("log")
@@ -87,25 +91,34 @@ def figure(path: Path, panels: list[tuple], table: pd.DataFrame) -> Path | None:
     return path
 
 
-def write_figures(folder: Path, table: pd.DataFrame, rate: str, E: float | None) -> list[Path]:
-    """The stiffness figure over every E, and the claims' figures at the adopted E (all E's runs of a
-    point pooled while E is not decided yet: their labels say so)."""
+def at_stiffness(table: pd.DataFrame, E: float | None) -> pd.DataFrame:
+    """The runs at E in our base drum (none while E is not decided)."""
+    if E is None or table.empty:
+        return table.iloc[0:0]
+    return table[np.isclose(table["E"], E)]
+
+
+def write_figures(folder: Path, table: pd.DataFrame, rate: str, E: dict) -> list[Path]:
+    """The stiffness figure over every E, and the claims' figures at the adopted E of each (the energy
+    figures at the energy claims' E); a claim's figure waits for its E."""
     written = []
     stiffness = table[np.isclose(table["paper_rpm"], 30) & np.isclose(table["D"], 0.1)] if len(table) else table
     written.append(
         figure(
             folder / "stiffness.png",
             [
-                ("E", rate, "sigma", "E = 1 GPa", True),
-                ("E", "initial_packing_fraction", "sigma", "E = 1 GPa", True),
-                ("E", "angle_of_repose_deg", "sigma", "E = 1 GPa", True),
+                ("E", rate, "sigma", "runs at E = 1 GPa", True),
+                ("E", "initial_packing_fraction", "sigma", "runs at E = 1 GPa", True),
+                ("E", "angle_of_repose_deg", "sigma", "runs at E = 1 GPa", True),
             ],
             stiffness,
         )
     )
-    at_e = table[np.isclose(table["E"], E)] if E is not None and len(table) else table.iloc[0:0]
+    at_e = at_stiffness(table, E[MIXING])
     base = at_e[np.isclose(at_e["D"], 0.1)] if len(at_e) else at_e
     at_30 = base[np.isclose(base["paper_rpm"], 30)] if len(base) else base
+    energies = at_stiffness(table, E[ENERGY])
+    energies = energies[np.isclose(energies["D"], 0.1)] if len(energies) else energies
     specs = [
         (
             "fig6c_rate_vs_rpm.png",
@@ -143,7 +156,7 @@ def write_figures(folder: Path, table: pd.DataFrame, rate: str, E: float | None)
                 ("paper_rpm", "mean_translational_energy_J", "sigma", "E_t rises with rpm"),
                 ("paper_rpm", "mean_rotational_energy_J", "sigma", "E_r rises with rpm"),
             ],
-            base,
+            energies,
         ),
         (
             "fig11_energy_vs_sigma.png",
@@ -151,7 +164,7 @@ def write_figures(folder: Path, table: pd.DataFrame, rate: str, E: float | None)
                 ("sigma", "mean_translational_energy_J", "paper_rpm", "E_t higher for spheroids", True),
                 ("sigma", "mean_rotational_energy_J", "paper_rpm", "E_r lower for spheroids", True),
             ],
-            base,
+            energies,
         ),
     ]
     for name, panels, data in specs:

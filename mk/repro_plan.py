@@ -1,6 +1,7 @@
 """The repro job list in run order: the stiffness check first, then, once it has chosen E, the minimal
 conclusive set (the four headline claims' points) with as many seeds as the power analysis asks, then
-(for a cluster) the rest of the paper's grid.
+the secondary claims' points (the energy claims' at the E chosen for them), then (for a cluster) the
+rest of the paper's grid.
 
 Seeds per point: the fewest (at least verdicts.MIN_SEEDS, at most all of repro_jobs.SEEDS) with which
 every headline claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true
@@ -13,6 +14,7 @@ sqrt(2) times that scatter). Costs: each shape's measured CPU per particle-step 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,13 +48,21 @@ def measured_costs(table: pd.DataFrame, probes: Path = COST_PROBE) -> dict:
     return measured
 
 
-def decision(table: pd.DataFrame) -> tuple[str, float | None]:
-    """(the headline rate statistic, the adopted E or None) from the kept runs."""
-    if table.empty:
-        return "mixing_rate_per_s", None
-    rate, _ = repro_analysis.headline_statistic(table)
+@dataclass(frozen=True)
+class Decision:
+    """What the kept runs decide before any claim: the headline rate statistic (and the scatter table it
+    was chosen from), the stiffness check's table, and the adopted E of each choice (None if not yet)."""
+
+    rate: str
+    scatter: pd.DataFrame
+    stiffness: pd.DataFrame
+    E: dict
+
+
+def decision(table: pd.DataFrame) -> Decision:
+    rate, scatter = repro_analysis.headline_statistic(table)
     stiffness = verdicts.stiffness_table(table, rate, (*repro_jobs.STIFFNESS_E, repro_jobs.PAPER_E))
-    return rate, verdicts.adopted_stiffness(stiffness, repro_jobs.STIFFNESS_SEEDS)
+    return Decision(rate, scatter, stiffness, verdicts.adopted(stiffness, repro_jobs.STIFFNESS_SEEDS))
 
 
 def seed_scatter(table: pd.DataFrame, rate: str, E: float) -> float:
@@ -95,17 +105,23 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
         return cost.estimated_cpu_s(job, costs)
 
     jobs = repro_jobs.cheapest_first(repro_jobs.stiffness_jobs(), estimate)
-    rate, E = decision(table)
-    if E is not None:
-        seeds = seeds_for_power(seed_scatter(table, rate, E))
-        minimal = [
-            repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
-            for p in repro_claims.minimal_points()
-            for k in range(1, seeds + 1)
-        ]
-        jobs += repro_jobs.cheapest_first(minimal, estimate)
+    decided = decision(table)
+    mixing = decided.E[repro_claims.MIXING]
+    if mixing is not None:
+        seeds = seeds_for_power(seed_scatter(table, decided.rate, mixing))
+        for family in (repro_claims.HEADLINE, repro_claims.SECONDARY):  # the minimal set first
+            for kind, E in decided.E.items():
+                if E is None:
+                    continue
+                points = repro_claims.claim_points(family, kind)
+                listed = [
+                    repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
+                    for p in points
+                    for k in range(1, seeds + 1)
+                ]
+                jobs += repro_jobs.cheapest_first(listed, estimate)
     if grid:
-        E = grid_E or E or repro_claims.STIFFNESS_REFERENCE_E
+        E = grid_E or mixing or repro_claims.STIFFNESS_REFERENCE_E
         points = [(s, rpm, repro_jobs.PAPER_D) for s in PAPER_SIGMAS for rpm in PAPER_RPMS]
         points += [(s, 30, d) for s in (1.0, 1.5) for d in repro_jobs.PAPER_DIAMETERS[1:]]
         jobs += [repro_jobs.drum_job(s, rpm, E, k, d) for s, rpm, d in points for k in range(1, 6)]

@@ -12,9 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import repro_analysis, repro_claims, repro_figures, repro_jobs, repro_plan, verdicts
-
-STIFFNESS_ENERGIES = (*repro_jobs.STIFFNESS_E, repro_jobs.PAPER_E)
+from mk import repro_analysis, repro_claims, repro_figures, repro_plan, verdicts
 
 
 def markdown(table: pd.DataFrame, formats: dict | None = None) -> str:
@@ -75,22 +73,30 @@ def stiffness_display(stiffness: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def blocks(kept: Path, table: pd.DataFrame, rate: str, scatter, stiffness, E, claims_table, costs, figures) -> dict:
+def stiffness_text(E: dict) -> str:
+    if all(value is None for value in E.values()):
+        return (
+            "- Adopted stiffness: **not decided yet** (the stiffness check has not finished); no claim has a"
+            " verdict until it is.\n"
+        )
+    shown = {kind: "not decided yet" if value is None else f"**E = {value / 1e6:g} MPa**" for kind, value in E.items()}
+    return (
+        f"- Adopted stiffness: {shown[repro_claims.MIXING]} for the mixing and bed claims, "
+        f"{shown[repro_claims.ENERGY]} for the energy claims (the softest E that agrees with 100 MPa).\n"
+    )
+
+
+def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figures) -> dict:
     found = {}
     cpu_h = table["cpu_time_s"].sum() / 3600 if len(table) else 0.0
+    rate = decided.rate
     found["status"] = (
         f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours (np 2, as recorded).\n"
         f"- Headline rate statistic: `{rate}` (the least scatter between seeds in the stiffness check's runs, table"
-        " below; it stays as chosen once the check has all its seeds).\n"
-        + (
-            f"- Adopted stiffness: **E = {E / 1e6:g} MPa** (the softest E that agrees with 100 MPa).\n"
-            if E is not None
-            else "- Adopted stiffness: **not decided yet** (the stiffness check has not finished); no claim has a"
-            " verdict until it is.\n"
-        )
+        " below; it stays as chosen once the check has all its seeds).\n" + stiffness_text(decided.E)
     )
-    found["statistic"] = markdown(scatter, {"pooled_log_sd": g3})
-    found["stiffness"] = markdown(stiffness_display(stiffness))
+    found["statistic"] = markdown(decided.scatter, {"pooled_log_sd": g3})
+    found["stiffness"] = markdown(stiffness_display(decided.stiffness))
     claim_columns = ["claim", "figure", "statement", "contrast", "seeds", "ratio", "ratio_ci95_low", "ratio_ci95_high"]
     claim_columns += ["p_agree_holm", "p_small_holm", "power", "verdict"]
     if claims_table is None:
@@ -103,27 +109,28 @@ def blocks(kept: Path, table: pd.DataFrame, rate: str, scatter, stiffness, E, cl
     runs = runs.assign(cpu_h=table["cpu_time_s"] / 3600, build=table["build"]) if len(table) else runs
     found["runs"] = markdown(runs, {c: g3 for c in runs.columns if c not in ("name", "build")})
     found["cost"] = markdown(costs, {"cpu_per_particle_step_s": g3, "E": g3})
-    found["plan"] = plan_text(kept, table, rate, E)
+    found["plan"] = plan_text(kept, table, decided)
     found["figures"] = "\n".join(f"![{path.stem}](repro/{path.name})" for path in figures) or "No figure yet."
     return found
 
 
-def plan_text(kept: Path, table: pd.DataFrame, rate: str, E) -> str:
+def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
     """What the job list holds now and what it still needs (mk/repro_plan.py's estimate)."""
     plan = repro_plan.plan_table(repro_plan.job_list(kept), kept)
     left = plan[~plan["done"]]
     grid = repro_plan.plan_table(repro_plan.job_list(kept, grid=True), kept)
     lines = [
         f"- The job list (`python -m mk.repro plan`) holds {len(plan)} jobs: {int(plan['done'].sum())} kept, "
-        f"{len(left)} to run, about {left['cpu_h'].sum():.0f} CPU hours (np 1, measured costs where kept runs"
-        " have them).",
+        f"{len(left)} to run, about {left['cpu_h'].sum():.0f} CPU hours (measured costs where kept runs or cost"
+        " probes have them).",
     ]
-    if E is None:
+    mixing = decided.E[repro_claims.MIXING]
+    if mixing is None:
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
     else:
-        seeds = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, rate, E))
+        seeds = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, decided.rate, mixing))
         lines.append(
-            f"- The minimal conclusive set runs {seeds} seeds per point at E = {E / 1e6:g} MPa (power analysis)."
+            f"- The minimal conclusive set runs {seeds} seeds per point at E = {mixing / 1e6:g} MPa (power analysis)."
         )
     grid_left = grid[~grid["done"]]
     lines.append(
@@ -151,23 +158,21 @@ def aggregate(kept: Path, out: Path, page: Path) -> dict:
     if table.empty:
         raise SystemExit(f"repro: no kept runs in {kept}")
     table.to_csv(out / "results.csv", index=False, float_format="%.6g")
-    rate, scatter = repro_analysis.headline_statistic(table)
-    scatter.to_csv(out / "rate_statistics.csv", index=False, float_format="%.6g")
-    stiffness = verdicts.stiffness_table(table, rate, STIFFNESS_ENERGIES)
-    stiffness.to_csv(out / "stiffness.csv", index=False, float_format="%.6g")
-    E = verdicts.adopted_stiffness(stiffness, repro_jobs.STIFFNESS_SEEDS)
+    decided = repro_plan.decision(table)
+    decided.scatter.to_csv(out / "rate_statistics.csv", index=False, float_format="%.6g")
+    decided.stiffness.to_csv(out / "stiffness.csv", index=False, float_format="%.6g")
     claims_table = None
-    if E is not None:
-        claims_table = verdicts.verdict_table(repro_claims.claims(), table, E, rate)
+    if any(value is not None for value in decided.E.values()):
+        claims_table = verdicts.verdict_table(repro_claims.claims(), table, decided.E, decided.rate)
         claims_table.to_csv(out / "claims.csv", index=False, float_format="%.6g")
     costs = cost_table(table)
     costs.to_csv(out / "cost.csv", index=False, float_format="%.6g")
-    figures = repro_figures.write_figures(out, table, rate, E)
-    generated = blocks(kept, table, rate, scatter, stiffness, E, claims_table, costs, figures)
+    figures = repro_figures.write_figures(out, table, decided.rate, decided.E)
+    generated = blocks(kept, table, decided, claims_table, costs, figures)
     page.write_text(fill_page(page.read_text(), generated))
     return dict(
-        rate=rate,
-        E=E,
+        rate=decided.rate,
+        E=decided.E,
         runs=len(table),
         figures=[p.name for p in figures],
         cpu_h=float(np.sum(table["cpu_time_s"]) / 3600),

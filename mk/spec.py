@@ -57,6 +57,13 @@ class Job:
         v = job_values(self)
         return froude(v["rpm"], v["D"])
 
+    @property
+    def estimated_cpu_s(self) -> float:
+        """mk/cost.py's estimate with its default costs (a plan passes measured ones to cost directly)."""
+        from mk import cost  # cost builds on this module
+
+        return cost.estimated_cpu_s(self)
+
 
 DECLARATION = re.compile(r'^\s*variable\s+(\w+)\s+(index|string)\s+("[^"]*"|\S+)', re.M)
 INCLUDE = re.compile(r"^\s*include\s+(\S+)", re.M)

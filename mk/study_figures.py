@@ -1,5 +1,5 @@
-"""The figures of a study scale that correspond to the paper's Figs. 3 and 6-11, from its finished jobs
-(``python mk/study.py aggregate --scale repro`` writes them next to points.csv). Pooled points show the
+"""The figures of a study scale (demo, paper) that correspond to the paper's Figs. 6-11, from its finished
+jobs (``python mk/study.py aggregate --scale demo`` writes them next to points.csv). Pooled points show the
 mean over the replicates with its Student-t 95 % interval; curves show every replicate. A figure whose
 runs have not finished is not drawn."""
 
@@ -75,14 +75,6 @@ def write_figures(folder: Path, table: pd.DataFrame, points: pd.DataFrame, base_
     drums = table[table["study"].isin(["rpm", "fill", "sigma", "energy", "velocity", "rolling"])]
     base = drums[(drums["D"] == base_d) & (drums.get("mu_r", pd.Series(0.01, index=drums.index)).fillna(0.01) == 0.01)]
     pooled_base = points[points["point"].isin(base["point"])]
-
-    fig, axes = _figure(2)  # Fig. 3: the validation drum's M(t)
-    drawn = False
-    for ax, rpm in zip(axes, (20, 40), strict=True):
-        runs = table[(table["study"] == "validation") & (table["rpm"] == rpm)]
-        drawn |= _curves(ax, folder, runs, "lacey.csv", "time", "lacey", "rpm")
-        ax.set(title=f"validation drum, {rpm} rpm", xlabel="t (s)", ylabel="Lacey index M")
-    _save(fig, drawn, folder / "fig3_validation_lacey.png", written)
 
     fig, axes = _figure(3)  # Fig. 6: M(t) for sigma 0.5 and 3, and R_m against rpm
     drawn = False

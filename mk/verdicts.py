@@ -20,6 +20,8 @@ import numpy as np
 import pandas as pd
 
 from mk.repro_claims import (
+    ENERGY,
+    MIXING,
     STIFFNESS_METRICS,
     STIFFNESS_POINTS,
     STIFFNESS_REFERENCE_E,
@@ -72,12 +74,14 @@ def contrast(claim: Claim, table: pd.DataFrame, E: float, rate: str) -> tuple[Co
     return linear_contrast(samples, [w for _, w in claim.terms]), counts
 
 
-def verdict_table(claims: list[Claim], table: pd.DataFrame, E: float, rate: str) -> pd.DataFrame:
+def verdict_table(claims: list[Claim], table: pd.DataFrame, stiffness: dict, rate: str) -> pd.DataFrame:
     """One row per claim: contrast (log), its 95 % interval over seeds, as a ratio, the three p-values
-    Holm-adjusted within the family, the verdict and the power reached."""
+    Holm-adjusted within the family, the verdict and the power reached. stiffness: the adopted E of each
+    choice (MIXING, ENERGY), None where not decided; a claim runs at its choice's E."""
     rows = []
     for claim in claims:
-        found, counts = contrast(claim, table, E, rate)
+        E = stiffness.get(claim.stiffness)
+        found, counts = contrast(claim, table, E, rate) if E is not None else (None, [])
         row = dict(
             claim=claim.name,
             family=claim.family,
@@ -88,6 +92,7 @@ def verdict_table(claims: list[Claim], table: pd.DataFrame, E: float, rate: str)
             paper_sign=claim.sign,
             effect_of_interest=claim.effect,
             seeds=" ".join(str(n) for n in counts),
+            E=E,
         )
         if found is None:
             row.update(estimate=math.nan, ci95_low=math.nan, ci95_high=math.nan, p_agree=math.nan)
@@ -122,6 +127,8 @@ def verdict_table(claims: list[Claim], table: pd.DataFrame, E: float, rate: str)
 
 
 def verdict(row) -> str:
+    if row["E"] is None or not math.isfinite(row["E"]):
+        return "none yet: its E is not decided"
     if not math.isfinite(row["p_agree"]):
         return f"none yet: seeds per term {row['seeds']} (at least {MIN_SEEDS} each)"
     if row["p_agree_holm"] < ALPHA:
@@ -145,11 +152,11 @@ def stiffness_table(table: pd.DataFrame, rate: str, energies: tuple[float, ...])
         reference = point_rows(table, point, STIFFNESS_REFERENCE_E)
         for E in energies:
             rows_E = point_rows(table, point, E)
-            for name, logarithmic in STIFFNESS_METRICS:
+            for name, logarithmic, kind in STIFFNESS_METRICS:
                 metric = rate if name == "rate" else name
                 pick = log_values if logarithmic else _plain
                 a, b = pick(rows_E, metric), pick(reference, metric)
-                row = dict(sigma=point.sigma, E=E, metric=metric, scale="log" if logarithmic else "plain")
+                row = dict(sigma=point.sigma, E=E, kind=kind, metric=metric, scale="log" if logarithmic else "plain")
                 row.update(seeds=len(a), reference_seeds=len(b), mean=_mean(rows_E, metric))
                 if len(a) >= MIN_SEEDS and len(b) >= MIN_SEEDS and E != STIFFNESS_REFERENCE_E:
                     found = linear_contrast([a, b], [1.0, -1.0])
@@ -172,9 +179,10 @@ def _mean(rows: pd.DataFrame, metric: str) -> float:
     return float(values.mean()) if len(values) else math.nan
 
 
-def adopted_stiffness(stiffness: pd.DataFrame, required_seeds: int) -> float | None:
-    """The softest E whose every metric agrees with the reference for every shape, each compared with at
-    least required_seeds seeds on both sides; None until the check has them."""
+def adopted_stiffness(stiffness: pd.DataFrame, required_seeds: int, kind: str = MIXING) -> float | None:
+    """The softest E whose every metric of `kind` agrees with the reference for every shape, each compared
+    with at least required_seeds seeds on both sides; None until the check has them."""
+    stiffness = stiffness[stiffness["kind"] == kind] if len(stiffness) else stiffness
     candidates = sorted(e for e in stiffness["E"].unique() if e < STIFFNESS_REFERENCE_E) if len(stiffness) else []
     for E in candidates:
         rows = stiffness[stiffness["E"] == E]
@@ -183,3 +191,8 @@ def adopted_stiffness(stiffness: pd.DataFrame, required_seeds: int) -> float | N
         if rows["agrees"].fillna(False).astype(bool).all():
             return float(E)
     return STIFFNESS_REFERENCE_E if candidates else None  # no softer E agrees: the reference's own
+
+
+def adopted(stiffness: pd.DataFrame, required_seeds: int) -> dict:
+    """The adopted E of each choice (MIXING, ENERGY), None where not decided yet."""
+    return {kind: adopted_stiffness(stiffness, required_seeds, kind) for kind in (MIXING, ENERGY)}

@@ -32,3 +32,11 @@ def test_a_shape_without_its_own_cost_takes_the_nearest_elongation_of_its_model(
 def test_measured_costs_replace_the_defaults():
     measured = {("sphere_addon", 1.0): 1e-7}
     assert cost.estimated_cpu_s(drum("sphere_addon", 1.0), measured) < cost.estimated_cpu_s(drum("sphere_addon", 1.0))
+
+
+def test_a_run_specification_knows_its_rotation_dt_fill_level_froude_number_and_cost():
+    job = drum("addon", 1.5)
+    assert job.rotation_s == pytest.approx(10.0) and job.dt == pytest.approx(1.45025e-05, rel=1e-5)
+    assert job.fill_level == pytest.approx(300 * 3.351e-8 / (math.pi * 0.05**2 * 0.05), rel=1e-3), "deck's L 0.05"
+    assert job.froude == pytest.approx((math.pi) ** 2 * 0.05 / 9.81, rel=1e-9), "30 rpm: w = pi"
+    assert job.estimated_cpu_s == cost.estimated_cpu_s(job)

@@ -32,7 +32,7 @@ def test_the_committed_page_is_what_the_kept_runs_give(rebuilt):
 @pytest.mark.parametrize("name", TABLES + ("claims.csv",))
 def test_the_committed_tables_are_what_the_kept_runs_give(rebuilt, name):
     out, _, decided = rebuilt
-    if name == "claims.csv" and decided["E"] is None:
+    if name == "claims.csv" and all(value is None for value in decided["E"].values()):
         assert not (out / name).exists() and not (DOCS / "repro" / name).exists(), "no verdicts before E is chosen"
         return
     pd.testing.assert_frame_equal(pd.read_csv(out / name), pd.read_csv(DOCS / "repro" / name))

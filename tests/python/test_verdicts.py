@@ -11,6 +11,7 @@ from mk import repro_claims, verdicts
 from mk.repro_claims import Claim, Point
 
 E = 5e6
+BOTH = {repro_claims.MIXING: E, repro_claims.ENERGY: E}
 RATE = "mixing_rate_per_s"
 
 
@@ -46,7 +47,7 @@ SPHEROIDS = next(claim for claim in repro_claims.claims() if claim.name == "sphe
     [(1.5, "agrees"), (0.7, "disagrees"), (1.01, "contradicted")],
 )
 def test_a_clear_contrast_agrees_disagrees_or_is_shown_too_small(ratio, verdict):
-    table = verdicts.verdict_table([SPHEROIDS], faster(ratio), E, RATE)
+    table = verdicts.verdict_table([SPHEROIDS], faster(ratio), BOTH, RATE)
     row = table.iloc[0]
     assert row["verdict"] == verdict
     assert row["ratio"] == pytest.approx(ratio, rel=1e-3)
@@ -54,20 +55,26 @@ def test_a_clear_contrast_agrees_disagrees_or_is_shown_too_small(ratio, verdict)
 
 
 def test_a_contrast_with_wide_scatter_is_inconclusive_and_says_how_little_power_it_had():
-    row = verdicts.verdict_table([SPHEROIDS], faster(1.1, scatter=0.4, seeds=3), E, RATE).iloc[0]
+    row = verdicts.verdict_table([SPHEROIDS], faster(1.1, scatter=0.4, seeds=3), BOTH, RATE).iloc[0]
     assert row["verdict"] == "inconclusive"
     assert row["power"] < 0.5
 
 
+def test_no_verdict_while_the_claims_stiffness_is_not_decided():
+    undecided = {repro_claims.MIXING: None, repro_claims.ENERGY: E}
+    row = verdicts.verdict_table([SPHEROIDS], faster(1.5), undecided, RATE).iloc[0]
+    assert row["verdict"] == "none yet: its E is not decided"
+
+
 def test_no_verdict_until_each_term_has_two_seeds():
-    row = verdicts.verdict_table([SPHEROIDS], faster(1.5, seeds=1), E, RATE).iloc[0]
+    row = verdicts.verdict_table([SPHEROIDS], faster(1.5, seeds=1), BOTH, RATE).iloc[0]
     assert row["verdict"].startswith("none yet: seeds per term 1 1 1")
 
 
 def test_holm_corrects_within_a_family_not_across_families():
     twin = Claim("twin", repro_claims.HEADLINE, "", "", "rate", SPHEROIDS.terms)
     other = Claim("other", repro_claims.SECONDARY, "", "", "rate", SPHEROIDS.terms)
-    table = verdicts.verdict_table([SPHEROIDS, twin, other], faster(1.3, scatter=0.1), E, RATE).set_index("claim")
+    table = verdicts.verdict_table([SPHEROIDS, twin, other], faster(1.3, scatter=0.1), BOTH, RATE).set_index("claim")
     p = table.loc["other", "p_agree"]
     assert table.loc["other", "p_agree_holm"] == pytest.approx(p), "alone in its family"
     assert table.loc["twin", "p_agree_holm"] == pytest.approx(2 * p), "two equal p of one family: 2 p each"
@@ -81,7 +88,7 @@ def test_a_paired_claim_compares_each_bed_with_itself():
     for sigma in (1.0, 0.5):
         records += rows(Point(sigma, 30), spread, beds=beds)
         records += rows(Point(sigma, 50), spread * 1.3, beds=beds)  # ... but each bed mixes 30 % faster
-    row = verdicts.verdict_table([claim], pd.DataFrame(records), E, RATE).iloc[0]
+    row = verdicts.verdict_table([claim], pd.DataFrame(records), BOTH, RATE).iloc[0]
     assert row["ratio"] == pytest.approx(1.3) and row["verdict"] == "agrees"
     assert row["seeds"] == "4 4"
 
@@ -92,7 +99,7 @@ def test_a_claim_the_paper_states_as_a_fall_agrees_when_the_contrast_falls():
     records = rows(Point(1.0), [1.0, 1.02, 0.98], metric=metric)
     for sigma in (0.5, 0.75, 1.5, 3.0):
         records += rows(Point(sigma), [0.6, 0.61, 0.59], metric=metric)
-    assert verdicts.verdict_table([claim], pd.DataFrame(records), E, RATE).iloc[0]["verdict"] == "agrees"
+    assert verdicts.verdict_table([claim], pd.DataFrame(records), BOTH, RATE).iloc[0]["verdict"] == "agrees"
 
 
 def stiffness_rows(E, sigma, rates, c0, angle):
@@ -119,6 +126,12 @@ def stiffness_table(soft_rate_factor):
         records += stiffness_rows(2e7, sigma, **base)
         records += stiffness_rows(5e6, sigma, **dict(base, rates=[soft_rate_factor * r for r in base["rates"]]))
     return verdicts.stiffness_table(pd.DataFrame(records), RATE, (5e6, 2e7, 1e8, 1e9))
+
+
+def test_the_energy_claims_get_their_own_stiffness():
+    table = stiffness_table(1.0)
+    assert set(table["kind"]) == {repro_claims.MIXING, repro_claims.ENERGY}
+    assert verdicts.adopted(table, 4) == {repro_claims.MIXING: 5e6, repro_claims.ENERGY: None}, "no energies measured"
 
 
 def test_the_softest_stiffness_that_keeps_the_results_is_adopted():
