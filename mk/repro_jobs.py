@@ -96,14 +96,18 @@ STIFFNESS_SIGMAS = (1.0, 1.5)
 
 def stiffness_jobs() -> list[Job]:
     """The stiffness check: spheres and sigma 1.5 at the paper's 30 rpm (Froude-matched), STIFFNESS_SEEDS
-    seeds at each E of STIFFNESS_E, then the paper's 1 GPa with one seed each."""
-    jobs = [
+    seeds at each E of STIFFNESS_E."""
+    return [
         drum_job(sigma, STIFFNESS_RPM, E, k)
         for sigma in STIFFNESS_SIGMAS
         for E in STIFFNESS_E
         for k in range(1, STIFFNESS_SEEDS + 1)
     ]
-    return jobs + [drum_job(sigma, STIFFNESS_RPM, PAPER_E, 1) for sigma in STIFFNESS_SIGMAS]
+
+
+def paper_stiffness_jobs() -> list[Job]:
+    """The stiffness check's shapes once each at the paper's 1 GPa, if time allows (last in the list)."""
+    return [drum_job(sigma, STIFFNESS_RPM, PAPER_E, 1) for sigma in STIFFNESS_SIGMAS]
 
 
 def cheapest_first(jobs: list[Job], cost, pair: int = 2) -> list[Job]:

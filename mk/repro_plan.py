@@ -1,7 +1,7 @@
 """The repro job list in run order: the stiffness check first, then, once it has chosen E, the minimal
 conclusive set (the four headline claims' points) with as many seeds as the power analysis asks, then
-the secondary claims' points (the energy claims' at the E chosen for them), then (for a cluster) the
-rest of the paper's grid.
+the secondary claims' points (the energy claims' at the E chosen for them), then the stiffness check's
+shapes once at the paper's 1 GPa, then (for a cluster) the rest of the paper's grid.
 
 Seeds per point: the fewest (at least verdicts.MIN_SEEDS, at most all of repro_jobs.SEEDS) with which
 every headline claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true
@@ -120,6 +120,7 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
                     for k in range(1, seeds + 1)
                 ]
                 jobs += repro_jobs.cheapest_first(listed, estimate)
+    jobs += repro_jobs.cheapest_first(repro_jobs.paper_stiffness_jobs(), estimate)
     if grid:
         E = grid_E or mixing or repro_claims.STIFFNESS_REFERENCE_E
         points = [(s, rpm, repro_jobs.PAPER_D) for s in PAPER_SIGMAS for rpm in PAPER_RPMS]

@@ -52,13 +52,13 @@ def test_a_point_runs_once_per_seed_and_its_beds_serve_every_rpm():
 def test_every_repro_variable_is_declared_by_the_drum_deck(tmp_path):
     from mk import joblist
 
-    for job in repro_jobs.stiffness_jobs():
+    for job in repro_jobs.stiffness_jobs() + repro_jobs.paper_stiffness_jobs():
         joblist.deck_command(job, tmp_path / job.name, 1)
         joblist.deck_command(job, tmp_path / job.name, 1, bed_only=True)
 
 
 def test_the_stiffness_check_has_four_seeds_at_each_e_and_the_paper_stiffness_once():
-    jobs = repro_jobs.stiffness_jobs()
+    jobs = repro_jobs.stiffness_jobs() + repro_jobs.paper_stiffness_jobs()
     counts = pd.Series([(job.variables["sigma"], job.variables["E"]) for job in jobs]).value_counts()
     assert {key: n for key, n in counts.items()} == {
         **{(s, e): 4 for s in (1.0, 1.5) for e in (5e6, 2e7, 1e8)},
@@ -142,3 +142,33 @@ def test_the_cost_probe_measures_each_planned_shape_once(tmp_path):
         costs[("addon", 3.0)] == 2e-5
         and costs[("sphere_addon", 1.0)] == repro_plan.cost.PER_PARTICLE_STEP[("sphere_addon", 1.0)]
     )
+
+
+def test_the_list_runs_the_stiffness_check_first_and_the_paper_stiffness_last(tmp_path):
+    from mk import repro_plan
+
+    jobs = repro_plan.job_list(tmp_path)  # nothing kept: E is not decided
+    names = [job.name for job in jobs]
+    assert names[:2] == ["drum_sigma1_rpm30_D100mm_E5MPa_seed1", "drum_sigma1_rpm30_D100mm_E5MPa_seed2"]
+    assert [name.split("_E")[1] for name in names[-2:]] == ["1000MPa_seed1", "1000MPa_seed1"]
+    assert len(names) == len(set(names)) == 26, "no minimal set before E is decided"
+
+
+def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_path, monkeypatch):
+    from mk import repro_claims, repro_plan
+
+    decided = repro_plan.Decision("mixing_rate_per_s", pd.DataFrame(), pd.DataFrame(), {"mixing": 5e6, "energy": 1e8})
+    monkeypatch.setattr(repro_plan, "decision", lambda table: decided)
+    monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E: 0.05)
+    seeds = repro_plan.seeds_for_power(0.05)
+    assert 2 <= seeds <= 10 and repro_plan.seeds_for_power(0.5) == 10, "capped at the seeds there are"
+    names = [job.name for job in repro_plan.job_list(tmp_path)]
+    minimal = {
+        f"drum_sigma{p.sigma:g}_rpm{p.paper_rpm:g}_D{p.paper_D * 500:g}mm_E5MPa_seed{k}"
+        for p in repro_claims.minimal_points()
+        for k in range(1, seeds + 1)
+    }
+    assert minimal <= set(names)
+    first_energy = min(k for k, name in enumerate(names) if "E100MPa" in name and "rpm50" in name)
+    assert max(names.index(name) for name in minimal) < first_energy, "the headline claims' runs come first"
+    assert f"drum_sigma0.75_rpm30_D100mm_E100MPa_seed{seeds}" in names, "the energy claims at their own E"
