@@ -37,7 +37,9 @@ PAPER_N = 10000
 D = 0.10  # ours
 L = 0.02
 PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
-SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 15485867, 67867979, 86028157, 49979687)
+# insertion seeds, all prime: the decks' default and the ablation's replicates', then primes near them (not 49979687,
+# the particle distribution's own seed in lib/fill.in)
+SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 15485867, 67867979, 86028157, 15485917)
 MIN_ROTATION_S = 10.0  # the paper averages its kinetic energies over 3-10 s
 EXTEND_S = 2.5
 MAX_ROTATION_S = 30.0

@@ -46,7 +46,8 @@ def test_a_point_runs_once_per_seed_and_its_beds_serve_every_rpm():
     wide = repro_jobs.drum_job(1.0, 30, 5e6, 1, paper_diameter=0.32)
     assert wide.variables["D"] == 0.16 and wide.name == "drum_sigma1_rpm30_D160mm_E5MPa_seed1"
     assert wide.variables["model"] == "sphere_addon" and slow.variables["model"] == "addon"
-    assert len(set(repro_jobs.SEEDS)) == len(repro_jobs.SEEDS)
+    assert len(set(repro_jobs.SEEDS)) == len(repro_jobs.SEEDS) and 49979687 not in repro_jobs.SEEDS
+    assert all(all(seed % d for d in range(2, math.isqrt(seed) + 1)) for seed in repro_jobs.SEEDS), "primes"
 
 
 def test_every_repro_variable_is_declared_by_the_drum_deck(tmp_path):
