@@ -109,6 +109,13 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
     runs = runs.assign(cpu_h=table["cpu_time_s"] / 3600, build=table["build"]) if len(table) else runs
     found["runs"] = markdown(runs, {c: g3 for c in runs.columns if c not in ("name", "build")})
     found["cost"] = markdown(costs, {"cpu_per_particle_step_s": g3, "E": g3})
+    if repro_plan.COST_PROBE.exists():
+        probes = pd.read_csv(repro_plan.COST_PROBE)
+        found["cost"] += (
+            "\n\nCost probes (`python -m mk.repro cost-probe`: 0.5 s of rotation of seed 1's bed at 5 MPa, np 2,"
+            " the rotation's loop time × ranks over its particle-steps; `docs/repro/cost_probe.csv`):\n\n"
+            + markdown(probes, {"cpu_per_particle_step_s": g3, "E": g3, "loop_s": g3})
+        )
     found["plan"] = plan_text(kept, table, decided)
     found["figures"] = "\n".join(f"![{path.stem}](repro/{path.name})" for path in figures) or "No figure yet."
     return found
