@@ -65,15 +65,31 @@ def decision(table: pd.DataFrame) -> Decision:
     return Decision(rate, scatter, stiffness, verdicts.adopted(stiffness, repro_jobs.STIFFNESS_SEEDS))
 
 
-def seed_scatter(table: pd.DataFrame, rate: str, E: float) -> float:
-    """Pooled between-seed standard deviation of log(rate) over the stiffness points at E."""
+def seed_scatter(table: pd.DataFrame, rate: str, E: float | None = None) -> float:
+    """Pooled between-seed standard deviation of log(rate) over the stiffness points at E (every E of
+    the check, each its own group, when E is None: the scatter measured so far)."""
+    energies = [E] if E is not None else sorted(set(table["E"])) if len(table) else []
     groups = []
     for point in repro_claims.STIFFNESS_POINTS:
-        values = verdicts.log_values(verdicts.point_rows(table, point, E), rate)
-        if len(values) >= 2:
-            groups.append(values.to_numpy())
+        for value in energies:
+            values = verdicts.log_values(verdicts.point_rows(table, point, value), rate)
+            if len(values) >= 2:
+                groups.append(values.to_numpy())
     dof = sum(len(g) - 1 for g in groups)
     return math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
+
+
+def minimal_set_cpu_h(kept: Path, E: float, seeds: int) -> float:
+    """Estimated CPU hours of the minimal set at E with `seeds` seeds per point, beyond the kept runs."""
+    costs = measured_costs(kept_table(kept))
+    jobs = [
+        repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
+        for p in repro_claims.minimal_points()
+        for k in range(1, seeds + 1)
+    ]
+    return (
+        sum(cost.estimated_cpu_s(job, costs) for job in jobs if not (kept / job.name / "result.json").exists()) / 3600
+    )
 
 
 def claim_power(claim, scatter: float, seeds: int, alpha: float) -> float:

@@ -133,7 +133,16 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
     ]
     mixing = decided.E[repro_claims.MIXING]
     if mixing is None:
+        scatter = repro_plan.seed_scatter(table, decided.rate)
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
+        if math.isfinite(scatter):
+            seeds = repro_plan.seeds_for_power(scatter)
+            soft, stiff = (repro_plan.minimal_set_cpu_h(kept, E, seeds) for E in (5e6, 1e8))
+            lines.append(
+                f"- At the between-seed scatter measured so far (pooled log SD {scatter:.3g} of `{decided.rate}`), the"
+                f" power analysis asks for {seeds} seeds per point: about {soft:.0f} CPU hours at 5 MPa, {stiff:.0f}"
+                " at 100 MPa."
+            )
     else:
         seeds = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, decided.rate, mixing))
         lines.append(

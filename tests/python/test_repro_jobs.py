@@ -173,3 +173,18 @@ def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_pat
     first_energy = min(k for k, name in enumerate(names) if "E100MPa" in name and "rpm50" in name)
     assert max(names.index(name) for name in minimal) < first_energy, "the headline claims' runs come first"
     assert f"drum_sigma0.75_rpm30_D100mm_E100MPa_seed{seeds}" in names, "the energy claims at their own E"
+
+
+def test_the_seed_scatter_pools_the_stiffness_points_within_each_e():
+    from mk import repro_plan
+
+    rows = [
+        dict(sigma=sigma, paper_rpm=30, D=0.1, E=E, mixing_rate_per_s=level * factor)
+        for sigma, E, level in ((1.0, 5e6, 0.2), (1.0, 1e8, 0.1), (1.5, 5e6, 0.3))
+        for factor in (0.9, 1.0, 1.1)
+    ]
+    table = pd.DataFrame(rows)
+    one = float(pd.Series([math.log(0.9), 0.0, math.log(1.1)]).std())
+    assert repro_plan.seed_scatter(table, "mixing_rate_per_s") == pytest.approx(one), "levels do not count"
+    assert repro_plan.seed_scatter(table, "mixing_rate_per_s", 5e6) == pytest.approx(one)
+    assert math.isnan(repro_plan.seed_scatter(table, "mixing_rate_per_s", 2e7))
