@@ -21,6 +21,7 @@ from postprocess.packing import PackingFraction
 from postprocess.readers import read_frames
 from postprocess.replicates import pool
 from postprocess.report import RunDescription, write_demo_report
+from postprocess.run_info import read_run_info
 
 SCHEMA_VERSION = 1  # result.json's layout for the study and ablation lists: the job's -var values and flat metrics
 POOLED = [
@@ -69,10 +70,11 @@ def analyse(job: Job, job_dir: Path, wall_time: float, fit_window: float | None)
     v = spec.job_values(job)
     if job.deck == "in.packing":
         frame = read_frames([job_dir / "bed.txt"])[0]
+        info = read_run_info(job_dir)
         # control volume: full periodic width, from 2 particle sizes above the floor to 2 below the bed top
-        margin = 4 * v["r_eq"]
+        margin, width = 4 * info["r_eq"], info["W"]
         top = float(frame.atoms["z"].quantile(0.9))
-        packing = PackingFraction([frame], (0, v["W"], 0, v["W"], margin, top - margin), periodic="xy").run().results
+        packing = PackingFraction([frame], (0, width, 0, width, margin, top - margin), periodic="xy").run().results
         return dict(result, packing=float(packing["packing"].iloc[0]))
     frames = read_frames(sorted(job_dir.glob("dump.*.txt")))
     # dump steps count from the start of rotation: t0 = 0, and the first frame is the settled bed (C0)

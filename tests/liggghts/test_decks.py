@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from conftest import REPO
+from mk import spec
 from postprocess.run_info import read_run_info
 
 INPUTS = REPO / "inputs"
@@ -233,6 +234,9 @@ def test_packing_writes_bed(liggghts, tmp_path, model, np_ranks):
     bed = read_last_frame(out / "bed.txt")
     assert len(bed) == 40
     assert (bed["z"] > 0).all()
+    info = read_run_info(out)
+    assert info["deck"] == "packing" and info["particles"] == 40 and info["W"] == TINY_PACKING["W"]
+    assert info["model"] == model and info["dt"] > 0
 
 
 def test_dt_above_rayleigh_fraction_warns(liggghts, tmp_path):
@@ -281,7 +285,12 @@ def test_a_bed_settles_until_at_rest_and_serves_rotations_at_every_rpm(liggghts,
         liggghts(
             INPUTS / "in.drum_periodic", root=REPO, out=out, bed=bed, start="rotate", **dict(SETTLING_DRUM, rpm=rpm)
         )
-        assert read_run_info(out)["bed"] == str(bed) and read_run_info(out)["rpm"] == rpm
+        info = read_run_info(out)
+        assert info["bed"] == str(bed) and info["rpm"] == rpm
+        job = spec.Job("x", "in.drum_periodic", dict(SETTLING_DRUM))
+        assert info["dt"] == pytest.approx(spec.time_step(spec.job_values(job)), rel=1e-9), (
+            "the plan's dt is the deck's"
+        )
         frames[rpm] = sorted_frame(sorted(out.glob("dump.*.txt"))[0])
     assert np.array_equal(frames[20][["x", "y", "z"]].to_numpy(), frames[60][["x", "y", "z"]].to_numpy()), (
         "both rotations start from the same settled bed"

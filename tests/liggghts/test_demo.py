@@ -1,6 +1,5 @@
 """End to end: a shortened main job (mk/demo.sh) and the study job list."""
 
-import importlib.util
 import json
 import math
 import subprocess
@@ -9,6 +8,8 @@ import sys
 import pytest
 
 from conftest import REPO, mpi_env
+from mk import spec
+from mk.study import analyse
 
 SUMMARY_KEYS = [
     "model",
@@ -100,14 +101,10 @@ def test_study_rejects_unknown_job():
 
 def test_study_packing_job_measures_a_dense_bed(liggghts, tmp_path):
     """A small packing job end to end: in.packing pours the bed, study.analyse measures it."""
-    spec = importlib.util.spec_from_file_location("study", REPO / "mk" / "study.py")
-    study_module = importlib.util.module_from_spec(spec)
-    sys.modules["study"] = study_module  # its dataclasses look their module up there
-    spec.loader.exec_module(study_module)
     variables = dict(N=150, W=0.02, H=0.2, E=5e6, sigma=1.5, model="stock", fill_time=0.1, settle_time=0.1)
     liggghts(REPO / "inputs" / "in.packing", root=REPO, out=tmp_path, **variables)
-    job = study_module.Job("packing", "in.packing", variables)
-    packing = study_module.analyse(job, tmp_path, wall_time=1.0)["packing"]
+    job = spec.Job("packing", "in.packing", variables)
+    packing = analyse(job, tmp_path, wall_time=1.0)["packing"]
     assert 0.45 < packing < 0.72, (
         "a poured bed of spheroids packs between loose random and the densest ellipsoid packings"
     )
