@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 from collections.abc import Sequence
 
 from . import __version__, commands
@@ -23,6 +25,15 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
     return value
+
+
+def periodic_axes(text: str) -> str:
+    """--periodic: distinct letters of xyz, or none."""
+    if text == "none":
+        return ""
+    if not text or not set(text) <= set("xyz") or len(set(text)) != len(text):
+        raise argparse.ArgumentTypeError(f"must be distinct letters of x, y, z, or none; got {text!r}")
+    return text
 
 
 def _period_bounds(text: str):
@@ -284,9 +295,11 @@ def build_parser(prog: str = "sqdrum-post") -> argparse.ArgumentParser:
     )
     sub.add_argument(
         "--periodic",
-        default="",
+        type=periodic_axes,
         metavar="AXES",
-        help="periodic axes of the box, e.g. xy; periods from the dump's box bounds or --period",
+        help="periodic axes of the box, e.g. xy, or none (default: those the dump's box bounds mark pp; for a "
+        "dump without boundary flags none, or the drum axis for --drum-radius); periods from the dump's box "
+        "bounds or --period",
     )
     sub.add_argument(
         "--period",
@@ -395,7 +408,10 @@ def main(argv: Sequence[str] | None = None, prog: str = "sqdrum-post") -> int:
     parser = build_parser(prog)
     args = parser.parse_args(argv)
     try:
-        args.handler(args)
+        with warnings.catch_warnings():  # an analysis's warning: one line on stderr, without a source line
+            warnings.simplefilter("always")
+            warnings.showwarning = lambda message, *_: print(f"warning: {message}", file=sys.stderr)
+            args.handler(args)
     except (ValueError, OSError) as err:
         # Bad input files or values (readers.DumpError and the analyses' ValueError):
         # one line naming them and the usage-error status, no traceback.

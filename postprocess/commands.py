@@ -12,7 +12,7 @@ from .energy import KineticEnergy, mean_over_window, steady_energy_means, steady
 from .geometry import default_cell_size
 from .lacey import LaceyIndex, SpeciesSelection, lacey_versus_cell_size
 from .mixing_rate import LACEY_LEVELS, PAPER_I0, PAPER_IF, MixingRateFit, time_to_level
-from .packing import PackingFraction, settled_bed_box
+from .packing import PackingFraction, c0_periodic_axes, settled_bed_box
 from .paraview import write_collection
 from .plots import plot_energy, plot_parameter_study, plot_velocity_field
 from .readers import expand_paths, read_frames
@@ -54,10 +54,27 @@ def _lacey_keywords(args) -> dict:
     }
 
 
+def _recorded_dt(args) -> float | None:
+    """--dt, else the dt the run_info.json beside the dumps records (all dumps from one run's folder),
+    with a note saying so; None when neither gives one."""
+    if args.dt is not None:
+        return args.dt
+    records = beside(expand_paths(args.dumps))
+    if len(records) != 1:
+        return None
+    path, info = next(iter(records.items()))
+    if info is None:
+        return None
+    dt = positive(info, "dt", path)
+    _note(f"dt {dt:g} s from {path} (give --dt to override)")
+    return dt
+
+
 # ------------------------------------------------------------------ commands
 
 
 def run_lacey(args) -> None:
+    args.dt = _recorded_dt(args)
     frames = read_frames(args.dumps)
     table = LaceyIndex(frames, _cell_size(args, frames), **_lacey_keywords(args)).run().results
     for step, lacey in zip(table["step"], table["lacey"], strict=True):
@@ -129,6 +146,7 @@ def run_mixing_rate(args) -> None:
 
 
 def run_energy(args) -> None:
+    args.dt = _recorded_dt(args)
     if args.window and args.dt is None:
         raise ValueError("--window needs --dt")
     if args.steady_window and (args.dt is None or args.window):
@@ -156,6 +174,7 @@ def run_energy(args) -> None:
 
 
 def run_repose(args) -> None:
+    args.dt = _recorded_dt(args)
     angles = (
         ReposeAngle(
             read_frames(args.dumps),
@@ -196,6 +215,7 @@ def _velocity_frames(args, frames) -> list:
 
 
 def run_velocity(args) -> None:
+    args.dt = _recorded_dt(args)
     frames = _velocity_frames(args, read_frames(args.dumps))
     field = (
         VelocityField(
@@ -248,7 +268,8 @@ def run_packing(args) -> None:
             axial = periods.get(args.axis)
             box = settled_bed_box(frame, args.drum_radius, args.axis, args.centre, args.margin, axial)
             _note(f"step {frame.step}: control box " + " ".join(f"{value:.6g}" for value in box))
-            rows.append(PackingFraction([frame], box, periodic=args.axis, **options).run().results)
+            periodic = args.periodic if args.periodic is not None else c0_periodic_axes(frame, args.axis)
+            rows.append(PackingFraction([frame], box, periodic=periodic, **options).run().results)
         table = pd.concat(rows, ignore_index=True)
     for step, packing in zip(table["step"], table["packing"], strict=True):
         print(f"{step:d} {packing:.6f}")

@@ -20,6 +20,10 @@ with its images shifted by whole periods along those axes wherever their
 bounding spheres reach the control box; without them a control box spanning
 the period misses that part (3 % of the solid in the tests' lattice beds).  The
 periods come from the dump's box bounds (text dumps) or ``periodic_bounds``.
+By default the periodic axes are those the dump's box bounds mark ``pp``; a
+format without boundary flags (legacy VTK) has none, with a warning where
+particles cross a face of the control box at the edge of the bed along an axis
+not declared periodic (there a periodic box would need its images).
 
 :func:`settled_bed_box` picks the control box for C0, the packing fraction of
 the settled drum bed before rotation (Fig. 8b): see its docstring.
@@ -27,6 +31,7 @@ the settled drum bed before rotation (Fig. 8b): see its docstring.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
@@ -57,8 +62,9 @@ def bounding_radii(semi_axes: np.ndarray, blockiness: np.ndarray) -> np.ndarray:
 class PackingFraction(FrameAnalysis[pd.DataFrame]):
     """Solid fraction per frame in ``box`` = (xlo, xhi, ylo, yhi, zlo, zhi).
 
-    ``periodic``: the periodic axes, e.g. ``"xy"``; their (lo, hi) from
-    ``periodic_bounds`` or else from each frame's box.  ``results``: DataFrame
+    ``periodic``: the periodic axes, e.g. ``"xy"`` (``""``: none); by default
+    (None) each frame's own, from its dump's boundary flags.  Their (lo, hi)
+    from ``periodic_bounds`` or else from each frame's box.  ``results``: DataFrame
     step, packing, whole (particle images fully inside), cut (images crossing
     the boundary), images (images other than the particles themselves that
     reach the box).
@@ -70,19 +76,19 @@ class PackingFraction(FrameAnalysis[pd.DataFrame]):
         box: Sequence[float],
         samples_log2: int = 14,
         seed: int = 0,
-        periodic: str = "",
+        periodic: str | None = None,
         periodic_bounds: Mapping[str, Sequence[float]] | None = None,
     ):
         super().__init__(frames)
         self.box = np.asarray(box, float).reshape(3, 2)
         if not np.all(self.box[:, 1] > self.box[:, 0]):
             raise ValueError(f"control box needs lo < hi on every axis, got {list(box)}")
-        if not set(periodic) <= set(AXES) or len(set(periodic)) != len(periodic):
+        if periodic is not None and (not set(periodic) <= set(AXES) or len(set(periodic)) != len(periodic)):
             raise ValueError(f"periodic axes must be distinct letters of x, y, z, got {periodic!r}")
         self.periodic = periodic
         self.periodic_bounds = dict(periodic_bounds or {})
         for axis, (lo, hi) in self.periodic_bounds.items():
-            if axis not in periodic or not hi > lo:
+            if axis not in (AXES if periodic is None else periodic) or not hi > lo:
                 raise ValueError(f"periodic bounds {axis} {lo} {hi}: need a periodic axis and lo < hi")
         from scipy.stats import qmc  # imported here: scipy.stats adds ~1 s to every CLI start
 
@@ -107,11 +113,32 @@ class PackingFraction(FrameAnalysis[pd.DataFrame]):
             )
         return float(hi - lo)
 
+    def periodic_axes(self, frame: Frame, centres: np.ndarray, reach: np.ndarray) -> str:
+        """The frame's periodic axes: the given ones, else its dump's flags; a frame without flags has
+        none, with a warning where particles cross a face of the control box at the bed's edge."""
+        if self.periodic is not None:
+            return self.periodic
+        if frame.periodic is not None:
+            return frame.periodic
+        for k, axis in enumerate(AXES):
+            lo, hi = self.box[k]
+            low, high = centres[:, k] - reach, centres[:, k] + reach
+            at_edge = lo <= centres[:, k].min() + reach.max() or hi >= centres[:, k].max() - reach.max()
+            crossing = np.any((low < lo) & (high > lo)) or np.any((low < hi) & (high > hi))
+            if at_edge and crossing:
+                warnings.warn(
+                    f"{frame.source or 'frame'} (step {frame.step}): the dump does not say which axes are "
+                    f"periodic, and particles cross the control box's {axis} faces at the bed's edge; if the "
+                    f"box is periodic along {axis}, give it (--periodic), else its images are missed",
+                    stacklevel=2,
+                )
+        return ""
+
     def _images(self, frame: Frame, centres: np.ndarray, reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Particle index and centre of every image (shift by whole periods, the particle itself
         included) whose bounding sphere reaches the control box along the periodic axes."""
         index, centres = np.arange(len(centres)), centres.copy()
-        for axis in self.periodic:
+        for axis in self.periodic_axes(frame, centres, reach):
             k, period = AXES.index(axis), self._period(frame, axis)
             first = np.ceil((self.box[k, 0] - reach[index] - centres[:, k]) / period)
             last = np.floor((self.box[k, 1] + reach[index] - centres[:, k]) / period)
@@ -190,6 +217,11 @@ def settled_bed_box(
     return box.ravel()
 
 
+def c0_periodic_axes(frame: Frame, axis: str) -> str:
+    """The periodic axes of a drum bed's C0: the dump's, else (no flags) the drum axis."""
+    return frame.periodic if frame.periodic is not None else axis
+
+
 def initial_packing_fraction(
     frame: Frame,
     radius: float,
@@ -198,8 +230,10 @@ def initial_packing_fraction(
     margin: float | None = None,
     **options: Any,
 ) -> tuple[float, np.ndarray]:
-    """C0 of the settled bed in ``frame`` and its control box (:func:`settled_bed_box`), the drum axis
-    periodic over the frame's box; ``options`` go to :class:`PackingFraction`."""
+    """C0 of the settled bed in ``frame`` and its control box (:func:`settled_bed_box`), periodic along
+    the axes the dump marks periodic (a closed drum: none), or along the drum axis over the frame's box
+    when the dump carries no boundary flags; ``options`` go to :class:`PackingFraction`."""
     box = settled_bed_box(frame, radius, axis, centre, margin)
-    table = PackingFraction([frame], box, periodic=axis, **options).run().results
+    periodic = c0_periodic_axes(frame, axis)
+    table = PackingFraction([frame], box, periodic=periodic, **options).run().results
     return float(table["packing"].iloc[0]), box

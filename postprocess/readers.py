@@ -74,6 +74,9 @@ class Frame:
     source: str = ""
     # Text dumps carry the box as [[lo, hi], ...]; VTK particle dumps do not.
     box: np.ndarray | None = None
+    # The axes the dump's box bounds mark periodic ("pp"), e.g. "xy"; None when the format carries no
+    # boundary flags (legacy VTK).
+    periodic: str | None = None
 
     def __len__(self) -> int:
         return len(self.atoms)
@@ -201,6 +204,21 @@ class _Lines:
             raise self.error(f"expected {what} (an integer), got {_shorten(line)!r}", self.index) from None
 
 
+BOUNDARY_FLAG = re.compile(r"[pfsm]{2}")
+
+
+def _periodic_axes(cursor: _Lines, flags: str, line: int) -> str | None:
+    """The axes that 'ITEM: BOX BOUNDS [xy xz yz] xx yy zz' marks periodic ('pp'), e.g. "xy"; None when
+    the line carries no flags (old dumps)."""
+    words = flags.split()
+    if not words:
+        return None
+    boundary = words[-3:]
+    if len(boundary) != 3 or not all(BOUNDARY_FLAG.fullmatch(word) for word in boundary):
+        raise cursor.error(f"box bounds flags must be three of pp, ff, ss, mm, ..., got {_shorten(flags)!r}", line)
+    return "".join(axis for axis, word in zip("xyz", boundary, strict=True) if word == "pp")
+
+
 def _read_box(cursor: _Lines) -> np.ndarray:
     """[[xlo, xhi], [ylo, yhi], [zlo, zhi]] after 'ITEM: BOX BOUNDS'; a triclinic
     box's third value (the tilt) is dropped."""
@@ -292,7 +310,8 @@ def read_text_dump(path: str | Path, columns: Sequence[str] | None = None) -> li
         cursor.expect_item("NUMBER OF ATOMS")
         count_line = cursor.index + 1
         count = cursor.expect_int("the number of atoms")
-        cursor.expect_item("BOX BOUNDS")
+        flags_line = cursor.index + 1
+        periodic = _periodic_axes(cursor, cursor.expect_item("BOX BOUNDS"), flags_line)
         box = _read_box(cursor)
         names = cursor.expect_item("ATOMS").split()
         if not names:
@@ -301,7 +320,7 @@ def read_text_dump(path: str | Path, columns: Sequence[str] | None = None) -> li
         if repeated:
             raise cursor.error(f"'ITEM: ATOMS' names column(s) {' '.join(repeated)} more than once", cursor.index)
         atoms = _read_atom_table(cursor, names, count, count_line, step)
-        frames.append(Frame(step, _canonical(atoms, columns, str(path)), str(path), box))
+        frames.append(Frame(step, _canonical(atoms, columns, str(path)), str(path), box, periodic))
     if not frames:
         raise DumpFormatError(f"{path}: only blank lines, no frames")
     return frames

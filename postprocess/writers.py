@@ -22,7 +22,8 @@ VECTOR_ARRAYS = ("v", "f", "omega", "angmom", "tq", "mu")
 
 
 def write_text_dump(path: str | Path, frames: Iterable[Frame]) -> Path:
-    """All frames into one ``dump custom`` text file (box: the frame's, else the atoms' extent)."""
+    """All frames into one ``dump custom`` text file (box: the frame's, else the atoms' extent; boundary
+    flags: pp on the frame's periodic axes, ff elsewhere)."""
     path = Path(path)
     with path.open("w") as out:
         for frame in frames:
@@ -33,7 +34,8 @@ def write_text_dump(path: str | Path, frames: Iterable[Frame]) -> Path:
                 else np.column_stack([atoms[["x", "y", "z"]].min(), atoms[["x", "y", "z"]].max()])
             )
             out.write(f"ITEM: TIMESTEP\n{frame.step}\nITEM: NUMBER OF ATOMS\n{len(atoms)}\n")
-            out.write("ITEM: BOX BOUNDS ff ff ff\n")
+            flags = " ".join("pp" if axis in (frame.periodic or "") else "ff" for axis in "xyz")
+            out.write(f"ITEM: BOX BOUNDS {flags}\n")
             out.writelines(f"{lo:.16g} {hi:.16g}\n" for lo, hi in box)
             out.write(f"ITEM: ATOMS {' '.join(atoms.columns)}\n")
             atoms.to_csv(out, sep=" ", header=False, index=False, float_format="%.16g", lineterminator="\n")

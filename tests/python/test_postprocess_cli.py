@@ -479,3 +479,40 @@ def test_demo_report_without_a_run_info_names_what_it_needs(drum_run, tmp_path, 
             ]
         )
     assert "give --model --sigma --dt (and no run_info.json is beside the dumps)" in capsys.readouterr().err
+
+
+def test_packing_takes_the_periodic_axes_from_the_dump_unless_told(tmp_path, capsys):
+    """A sideways-periodic bed dumped with 'pp pp ff': the default counts the images, as --periodic xy
+    does; --periodic none leaves them out and comes out low."""
+    spacing, cells = 0.002, 6
+    grid = np.arange(cells) * spacing  # wrapped into [0, W): a plane of spheres is centred on a periodic face
+    x, y, z = np.meshgrid(grid, grid, np.arange(3) * spacing + 0.001, indexing="ij")
+    atoms = pd.DataFrame(dict(id=np.arange(x.size) + 1, type=1, x=x.ravel(), y=y.ravel(), z=z.ravel(), radius=0.001))
+    width = cells * spacing
+    frame = Frame(0, atoms, "bed", np.array([[0, width], [0, width], [0, 0.01]]), periodic="xy")
+    dump = write_text_dump(tmp_path / "bed.txt", [frame])
+    assert "ITEM: BOX BOUNDS pp pp ff" in dump.read_text()
+    box = ["0", str(width), "0", str(width), "0.002", "0.004"]
+    values = {}
+    for option in ([], ["--periodic", "xy"], ["--periodic", "none"]):
+        main(["packing", str(dump), "--box", *box, *option])
+        values[" ".join(option)] = float(capsys.readouterr().out.split()[1])
+    assert values[""] == values["--periodic xy"] == pytest.approx(np.pi / 6, rel=5e-3)
+    assert values["--periodic none"] < 0.95 * values[""]  # the half spheres beyond x = 0 and y = 0 are lost
+    with pytest.raises(SystemExit):
+        main(["packing", str(dump), "--box", *box, "--periodic", "xw"])
+    assert "must be distinct letters of x, y, z, or none; got 'xw'" in capsys.readouterr().err
+
+
+def test_the_analyses_take_the_time_step_the_run_recorded(drum_run, tmp_path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(drum_run, run)
+    (run / "run_info.json").write_text(json.dumps(dict(schema=1, dt=DT, rpm=RPM)))
+    main(["lacey", str(run / "dump*"), "--csv", str(tmp_path / "lacey.csv")])
+    assert f"dt {DT:g} s from {run / 'run_info.json'} (give --dt to override)" in capsys.readouterr().err
+    table = pd.read_csv(tmp_path / "lacey.csv")
+    assert list(table.columns) == ["step", "time", "lacey"] and np.allclose(table["time"], table["step"] * DT)
+    main(["velocity", str(run / "dump*"), "--rpm", str(RPM), "--radius", str(DRUM_RADIUS), "--t0", str(T0)])
+    assert "averaging 7 frames at 0.65-1.3 s of rotation (fallback)" in capsys.readouterr().err, "steady frames only"
+    main(["lacey", str(run / "dump*"), "--dt", "1", "--csv", str(tmp_path / "given.csv")])
+    assert "from" not in capsys.readouterr().err and pd.read_csv(tmp_path / "given.csv")["time"].iloc[1] > 1

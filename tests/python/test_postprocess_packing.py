@@ -1,5 +1,7 @@
 """Solid volume fraction in a box control volume (Wang & Ji 2019, Fig. 8b)."""
 
+import warnings
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -22,7 +24,7 @@ def particles(centres, semi_axes=(0.05, 0.05, 0.05), blockiness=(2.0, 2.0), quat
 
 
 def packing(frame, box=BOX):
-    return PackingFraction([frame], box).run().results.iloc[0]
+    return PackingFraction([frame], box, periodic="").run().results.iloc[0]
 
 
 def test_particles_fully_inside_count_exactly():
@@ -111,8 +113,34 @@ def test_periodic_bed_counts_the_parts_beyond_the_periodic_faces(sigma):
     result = PackingFraction([frame], box, periodic="xy").run().results.iloc[0]
     assert result["packing"] == pytest.approx(expected, rel=5e-3)
     assert result["images"] > 0.2 * len(frame)
-    lost = PackingFraction([frame], box).run().results.iloc[0]["packing"]
+    lost = PackingFraction([frame], box, periodic="").run().results.iloc[0]["packing"]
     assert lost < 0.985 * expected  # 3.1 % low: one lattice plane per periodic axis is cut
+
+
+def test_the_periodic_axes_follow_the_dumps_boundary_flags_by_default():
+    frame, box, solid = periodic_lattice_bed(1.0)
+    given = PackingFraction([frame], box, periodic="xy").run().results.iloc[0]["packing"]
+    frame.periodic = "xy"  # a text dump's 'ITEM: BOX BOUNDS pp pp ff'
+    assert PackingFraction([frame], box).run().results.iloc[0]["packing"] == given
+    frame.periodic = ""  # 'ff ff ff': a closed box, no images, no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        closed = PackingFraction([frame], box).run().results.iloc[0]["packing"]
+    assert closed < 0.985 * given
+    assert PackingFraction([frame], box, periodic="xy").run().results.iloc[0]["packing"] == given, "given wins"
+
+
+def test_a_dump_without_boundary_flags_warns_where_a_periodic_box_would_need_images():
+    frame, box, _ = periodic_lattice_bed(1.0)
+    frame.periodic = None  # legacy VTK
+    with pytest.warns(UserWarning, match="does not say which axes are periodic.*control box's x faces"):
+        PackingFraction([frame], box).run()
+    inner = np.reshape(box, (3, 2)).copy()
+    inner[:2] = np.mean(inner[:2], axis=1)[:, None] + [[-0.002, 0.002]]  # well inside the bed sideways
+    inner[2] = [0.006, 0.010]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        PackingFraction([frame], inner.ravel()).run()
 
 
 def test_periodic_bounds_can_be_given_and_are_checked():

@@ -189,3 +189,30 @@ def test_triclinic_box_keeps_the_bounds_and_drops_the_tilt(tmp_path):
     )
     (frame,) = read_text_dump(path)
     np.testing.assert_array_equal(frame.box, [[-1, 2], [-3, 4], [0, 5]])
+
+
+@pytest.mark.parametrize(
+    "flags, periodic",
+    [("pp pp ff", "xy"), ("ff ff pp", "z"), ("fm ss ff", ""), ("xy xz yz pp pp pp", "xyz"), ("", None)],
+)
+def test_the_box_bounds_flags_say_which_axes_are_periodic(tmp_path, flags, periodic):
+    path = tmp_path / "dump.txt"
+    path.write_text(
+        f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS {flags}\n0 1\n0 1\n0 1\n"
+        "ITEM: ATOMS id x y z\n1 0 0 0\n"
+    )
+    (frame,) = read_text_dump(path)
+    assert frame.periodic == periodic
+    if periodic is not None:  # written back with them
+        (again,) = read_text_dump(write_text_dump(tmp_path / "again.txt", [frame]))
+        assert again.periodic == periodic
+
+
+def test_unknown_box_bounds_flags_are_refused_by_line(tmp_path):
+    path = tmp_path / "dump.txt"
+    path.write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS periodic\n0 1\n0 1\n0 1\n"
+        "ITEM: ATOMS id x y z\n1 0 0 0\n"
+    )
+    with pytest.raises(DumpFormatError, match=r"line 5: box bounds flags must be three of pp, ff, ss, mm"):
+        read_text_dump(path)
