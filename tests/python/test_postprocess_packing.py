@@ -133,8 +133,12 @@ def test_the_periodic_axes_follow_the_dumps_boundary_flags_by_default():
 def test_a_dump_without_boundary_flags_warns_where_a_periodic_box_would_need_images():
     frame, box, _ = periodic_lattice_bed(1.0)
     frame.periodic = None  # legacy VTK
-    with pytest.warns(UserWarning, match="does not say which axes are periodic.*control box's x faces"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         PackingFraction([frame], box).run()
+    messages = [str(w.message) for w in caught]
+    assert any("does not say which axes are periodic" in m and "control box's x faces" in m for m in messages)
+    assert any("control box's y faces" in m for m in messages), "one warning per axis it concerns"
     inner = np.reshape(box, (3, 2)).copy()
     inner[:2] = np.mean(inner[:2], axis=1)[:, None] + [[-0.002, 0.002]]  # well inside the bed sideways
     inner[2] = [0.006, 0.010]
