@@ -311,7 +311,8 @@ def run_job(
         os.replace(done, previous)
     finished = json.loads(previous.read_text()) if previous.exists() else {}
     wall_time = float(finished.get("wall_time_s", 0.0))
-    resumed = finished.get("resumed_at_rotate", (job_dir / "settled.restart").exists())
+    # started from a settled bed an earlier invocation, or another job sharing the bed, had made
+    resumed = finished.get("resumed_at_rotate", ((bed_dir(job, job_dir) or job_dir) / "settled.restart").exists())
     cpu = CpuAccount()
     print(f"{tag}: {job.name}: running ({job.study}, np {np_ranks})", flush=True)
     try:

@@ -111,7 +111,9 @@ def job_metrics(folder: Path) -> dict:
         shares = paper_layer_shares(pd.read_csv(field), row["rpm"], 0.5 * row["D"])
         row.update({f"{layer}_layer_share": share for layer, share in shares.items()})
     info = json.loads((folder / "run_info.json").read_text())
-    steps = row["rotation_s"] / info["dt"] + (v["fill_time"] + row["settle_time_s"]) / info["dt"]
+    # the fill and the settling count only for the job that made its bed (the others started from it)
+    bed_steps = 0.0 if result.get("resumed_at_rotate") else (v["fill_time"] + row["settle_time_s"]) / info["dt"]
+    steps = row["rotation_s"] / info["dt"] + bed_steps
     row["cpu_per_particle_step_s"] = row["cpu_time_s"] / (steps * int(v["N"]))
     return row
 
@@ -123,10 +125,11 @@ def results_table(kept: Path) -> pd.DataFrame:
 
 
 def stiffness_check_runs(table: pd.DataFrame) -> pd.DataFrame:
-    """The kept runs of the stiffness check (its shapes at its rpm in our base drum, every E)."""
+    """The kept runs of the stiffness check: its shapes at its rpm in our base drum, every E, its own
+    seeds only (a claim's later seeds of the same points must not move the check's choices)."""
     if table.empty:
         return table
-    shapes = table["sigma"].isin(repro_jobs.STIFFNESS_SIGMAS)
+    shapes = table["sigma"].isin(repro_jobs.STIFFNESS_SIGMAS) & (table["replicate"] <= repro_jobs.STIFFNESS_SEEDS)
     return table[
         shapes & np.isclose(table["paper_rpm"], repro_jobs.STIFFNESS_RPM) & np.isclose(table["D"], repro_jobs.D)
     ]

@@ -93,22 +93,28 @@ def minimal_set_cpu_h(kept: Path, E: float, seeds: int) -> float:
 
 
 def claim_power(claim, scatter: float, seeds: int, alpha: float) -> float:
+    """Power of a claim's "agrees" test with `seeds` seeds per point at a between-seed log SD `scatter`
+    (a paired claim's per-bed differences taken as uncorrelated), Welch-Satterthwaite degrees of freedom."""
     if claim.paired:
         standard_error = math.sqrt(2) * scatter / math.sqrt(seeds * len(claim.terms))
         dof = seeds * len(claim.terms) - 1
     else:
-        standard_error = scatter * math.sqrt(sum(w**2 for _, w in claim.terms) / seeds)
-        dof = len(claim.terms) * (seeds - 1)
+        weights = [w for _, w in claim.terms]
+        standard_error = scatter * math.sqrt(sum(w**2 for w in weights) / seeds)
+        dof = sum(w**2 for w in weights) ** 2 * (seeds - 1) / sum(w**4 for w in weights)
     return Contrast(0.0, standard_error, dof).power(claim.effect, alpha)
 
 
-def seeds_for_power(scatter: float) -> int:
+def seeds_for_power(scatter: float) -> tuple[int, float]:
+    """The fewest seeds per point (at most all of SEEDS) with which every headline claim reaches POWER,
+    and the least power among them with that many (below POWER when even all the seeds do not reach it)."""
     headline = [c for c in repro_claims.claims() if c.family == repro_claims.HEADLINE]
     alpha = verdicts.ALPHA / len(headline)
     for seeds in range(verdicts.MIN_SEEDS, len(repro_jobs.SEEDS) + 1):
-        if all(claim_power(c, scatter, seeds, alpha) >= POWER for c in headline):
-            return seeds
-    return len(repro_jobs.SEEDS)
+        least = min(claim_power(c, scatter, seeds, alpha) for c in headline)
+        if least >= POWER:
+            return seeds, least
+    return len(repro_jobs.SEEDS), least
 
 
 def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> list:
@@ -124,7 +130,7 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
     decided = decision(table)
     mixing = decided.E[repro_claims.MIXING]
     if mixing is not None:
-        seeds = seeds_for_power(seed_scatter(table, decided.rate, mixing))
+        seeds, _ = seeds_for_power(seed_scatter(table, decided.rate, mixing))
         for family in (repro_claims.HEADLINE, repro_claims.SECONDARY):  # the minimal set first
             for kind, E in decided.E.items():
                 if E is None:

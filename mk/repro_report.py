@@ -51,12 +51,18 @@ def interval_text(row, logarithmic: bool) -> str:
     return f"{row['difference']:+.3g} ({row['ci95_low']:+.3g} to {row['ci95_high']:+.3g})"
 
 
-SHORT = {"initial_packing_fraction": "C0", "angle_of_repose_deg": "angle (°)"}
+SHORT = {
+    "initial_packing_fraction": "C0",
+    "angle_of_repose_deg": "angle (°)",
+    "mean_translational_energy_J": "E_t (J)",
+    "mean_rotational_energy_J": "E_r (J)",
+}
 
 
 def stiffness_display(stiffness: pd.DataFrame) -> pd.DataFrame:
-    """One row per shape and E: seeds, each metric's mean and its change from 100 MPa (a ratio for the
-    rate, a difference otherwise) with the 95 % interval over seeds, and whether all agree."""
+    """One row per shape and E: seeds, each metric's mean and its change from 100 MPa (a ratio on the log
+    scale, a difference otherwise) with the 95 % interval over seeds, and whether each choice's metrics
+    all agree (mixing: rate, C0, angle; energy: E_t, E_r)."""
     rows = []
     for (sigma, E), group in stiffness.groupby(["sigma", "E"], sort=True):
         row = {"σ": f"{sigma:g}", "E (MPa)": f"{E / 1e6:g}", "seeds": int(group["seeds"].max())}
@@ -67,8 +73,10 @@ def stiffness_display(stiffness: pd.DataFrame) -> pd.DataFrame:
             row[f"{name.split(' ')[0]} {'÷' if logarithmic else '−'} 100 MPa (95 %)"] = interval_text(
                 metric, logarithmic
             )
-        agrees = group["agrees"] if "agrees" in group else pd.Series(dtype=object)
-        row["agrees"] = "–" if agrees.isna().any() or agrees.empty else ("yes" if agrees.astype(bool).all() else "no")
+        for kind, rows_of_kind in group.groupby("kind"):
+            agrees = rows_of_kind["agrees"] if "agrees" in rows_of_kind else pd.Series(dtype=object)
+            shown = "–" if agrees.isna().any() or agrees.empty else ("yes" if agrees.astype(bool).all() else "no")
+            row[f"{kind} agrees"] = shown
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -97,11 +105,15 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
     )
     found["statistic"] = markdown(decided.scatter, {"pooled_log_sd": g3})
     found["stiffness"] = markdown(stiffness_display(decided.stiffness))
-    claim_columns = ["claim", "figure", "statement", "contrast", "seeds", "ratio", "ratio_ci95_low", "ratio_ci95_high"]
-    claim_columns += ["p_agree_holm", "p_small_holm", "power", "verdict"]
+    claim_columns = ["claim", "figure", "statement", "contrast", "paper", "effect", "seeds", "ratio", "ratio_ci95_low"]
+    claim_columns += ["ratio_ci95_high", "p_agree_holm", "p_small_holm", "power", "verdict"]
     if claims_table is None:
         found["claims"] = "No claim has a verdict yet: the stiffness check has not decided E."
     else:
+        claims_table = claims_table.assign(
+            paper=np.where(claims_table["paper_sign"] > 0, "rises", "falls"),
+            effect=[f"{100 * (math.exp(e) - 1):.0f} %" for e in claims_table["effect_of_interest"]],
+        )
         formats = {c: percent for c in ("ratio", "ratio_ci95_low", "ratio_ci95_high")}
         formats.update({c: g3 for c in ("p_agree_holm", "p_small_holm", "power")})
         found["claims"] = markdown(claims_table[claim_columns], formats)
@@ -121,6 +133,15 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
     return found
 
 
+def power_text(seeds: int, power: float) -> str:
+    if power >= repro_plan.POWER:
+        return f"{seeds} seeds per point give every headline claim a power of at least {repro_plan.POWER:g}"
+    return (
+        f"even all {seeds} seeds per point give the weakest headline claim a power of only {power:.2f} "
+        f"(target {repro_plan.POWER:g}); the list runs {seeds}"
+    )
+
+
 def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
     """What the job list holds now and what it still needs (mk/repro_plan.py's estimate)."""
     plan = repro_plan.plan_table(repro_plan.job_list(kept), kept)
@@ -136,17 +157,17 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
         scatter = repro_plan.seed_scatter(table, decided.rate)
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
         if math.isfinite(scatter):
-            seeds = repro_plan.seeds_for_power(scatter)
+            seeds, power = repro_plan.seeds_for_power(scatter)
             soft, stiff = (repro_plan.minimal_set_cpu_h(kept, E, seeds) for E in (5e6, 1e8))
             lines.append(
-                f"- At the between-seed scatter measured so far (pooled log SD {scatter:.3g} of `{decided.rate}`), the"
-                f" power analysis asks for {seeds} seeds per point: about {soft:.0f} CPU hours at 5 MPa, {stiff:.0f}"
-                " at 100 MPa."
+                f"- At the between-seed scatter measured so far (pooled log SD {scatter:.3g} of `{decided.rate}`), "
+                + power_text(seeds, power)
+                + f": about {soft:.0f} CPU hours at 5 MPa, {stiff:.0f} at 100 MPa."
             )
     else:
-        seeds = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, decided.rate, mixing))
+        seeds, power = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, decided.rate, mixing))
         lines.append(
-            f"- The minimal conclusive set runs {seeds} seeds per point at E = {mixing / 1e6:g} MPa (power analysis)."
+            f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa: " + power_text(seeds, power) + "."
         )
     grid_left = grid[~grid["done"]]
     lines.append(

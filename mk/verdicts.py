@@ -19,6 +19,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from mk import repro_analysis
 from mk.repro_claims import (
     ENERGY,
     MIXING,
@@ -112,14 +113,17 @@ def verdict_table(claims: list[Claim], table: pd.DataFrame, stiffness: dict, rat
     result = pd.DataFrame(rows)
     for members in result.groupby("family").groups.values():
         members = list(members)
-        tested = int(result.loc[members, "p_agree"].notna().sum())
+        # the whole family is corrected for from the start: a claim without runs yet counts as p = 1, so a
+        # verdict cannot be lost when the family's other claims get theirs
         for column in ("p_agree", "p_disagree", "p_small"):
-            result.loc[members, f"{column}_holm"] = holm(result.loc[members, column].tolist())
+            values = result.loc[members, column]
+            adjusted = holm(values.fillna(1.0).tolist())
+            result.loc[members, f"{column}_holm"] = np.where(values.notna(), adjusted, np.nan)
         for index in members:
             oriented = result.at[index, "_oriented"] if "_oriented" in result else None
-            if isinstance(oriented, Contrast) and tested:
+            if isinstance(oriented, Contrast):
                 effect = result.at[index, "effect_of_interest"]
-                result.at[index, "power"] = oriented.power(effect, ALPHA / tested)
+                result.at[index, "power"] = oriented.power(effect, ALPHA / len(members))
     result["verdict"] = [verdict(row) for _, row in result.iterrows()]
     result["ratio"] = np.exp(result["estimate"])
     result["ratio_ci95_low"], result["ratio_ci95_high"] = np.exp(result["ci95_low"]), np.exp(result["ci95_high"])
@@ -132,7 +136,7 @@ def verdict(row) -> str:
     if not math.isfinite(row["p_agree"]):
         return f"none yet: seeds per term {row['seeds']} (at least {MIN_SEEDS} each)"
     if row["p_agree_holm"] < ALPHA:
-        return "agrees"
+        return "agrees, but smaller than the effect of interest" if row["p_small_holm"] < ALPHA else "agrees"
     if row["p_disagree_holm"] < ALPHA:
         return "disagrees"
     if row["p_small_holm"] < ALPHA:
@@ -146,7 +150,9 @@ def verdict(row) -> str:
 def stiffness_table(table: pd.DataFrame, rate: str, energies: tuple[float, ...]) -> pd.DataFrame:
     """Per shape, E and metric: mean and 95 % interval of the difference from STIFFNESS_REFERENCE_E over
     seeds (log ratio for rates), the between-seed standard deviation, and whether it agrees: the interval
-    holds zero and the difference is within one between-seed standard deviation."""
+    holds zero and the difference is within one between-seed standard deviation. Only the check's own
+    runs count (repro_analysis.stiffness_check_runs)."""
+    table = repro_analysis.stiffness_check_runs(table)
     rows = []
     for point in STIFFNESS_POINTS:
         reference = point_rows(table, point, STIFFNESS_REFERENCE_E)

@@ -56,6 +56,7 @@ def test_the_headline_statistic_is_the_one_with_the_least_scatter_between_seeds(
                 dict(
                     point=point,
                     sigma=1.0 if point == "a" else 1.5,
+                    replicate=k + 1,
                     paper_rpm=30,
                     D=0.1,
                     mixing_rate_per_s=level * noisy,

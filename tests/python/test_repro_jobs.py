@@ -161,8 +161,10 @@ def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_pat
     decided = repro_plan.Decision("mixing_rate_per_s", pd.DataFrame(), pd.DataFrame(), {"mixing": 5e6, "energy": 1e8})
     monkeypatch.setattr(repro_plan, "decision", lambda table: decided)
     monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E: 0.05)
-    seeds = repro_plan.seeds_for_power(0.05)
-    assert 2 <= seeds <= 10 and repro_plan.seeds_for_power(0.5) == 10, "capped at the seeds there are"
+    seeds, power = repro_plan.seeds_for_power(0.05)
+    assert 2 <= seeds <= 10 and power >= repro_plan.POWER
+    capped, short = repro_plan.seeds_for_power(0.5)
+    assert capped == 10 and short < repro_plan.POWER, "capped at the seeds there are, and says the power it reaches"
     names = [job.name for job in repro_plan.job_list(tmp_path)]
     minimal = {
         f"drum_sigma{p.sigma:g}_rpm{p.paper_rpm:g}_D{p.paper_D * 500:g}mm_E5MPa_seed{k}"
@@ -188,3 +190,23 @@ def test_the_seed_scatter_pools_the_stiffness_points_within_each_e():
     assert repro_plan.seed_scatter(table, "mixing_rate_per_s") == pytest.approx(one), "levels do not count"
     assert repro_plan.seed_scatter(table, "mixing_rate_per_s", 5e6) == pytest.approx(one)
     assert math.isnan(repro_plan.seed_scatter(table, "mixing_rate_per_s", 2e7))
+
+
+def test_the_planned_power_is_the_power_of_simulated_runs():
+    """claim_power against the verdict test itself on simulated seeds: the rate of "agrees" when the true
+    contrast is the effect of interest (spheroids 0.5 and 3 against spheres, weights 1/2, 1/2, -1)."""
+    import numpy as np
+
+    from mk import repro_claims, repro_plan, verdicts
+    from postprocess.replicates import linear_contrast
+
+    claim = next(c for c in repro_claims.claims() if c.name == "spheroids_mix_faster")
+    scatter, seeds, alpha = 0.1, 5, 0.025
+    rng = np.random.default_rng(3)
+    means = [0.5 * claim.effect, 0.5 * claim.effect, -0.5 * claim.effect]  # the contrast equals the effect
+    hits = 0
+    for _ in range(3000):
+        samples = [rng.normal(mean, scatter, seeds) for mean in means]
+        hits += linear_contrast(samples, [w for _, w in claim.terms]).p_greater() < alpha
+    assert hits / 3000 == pytest.approx(repro_plan.claim_power(claim, scatter, seeds, alpha), abs=0.03)
+    assert verdicts.ALPHA == alpha

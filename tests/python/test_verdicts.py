@@ -80,6 +80,15 @@ def test_holm_corrects_within_a_family_not_across_families():
     assert table.loc["twin", "p_agree_holm"] == pytest.approx(2 * p), "two equal p of one family: 2 p each"
 
 
+def test_a_claim_without_runs_yet_still_counts_in_its_familys_correction():
+    waiting = Claim("waiting", repro_claims.HEADLINE, "", "", "rate", ((Point(2.5), 1.0), (Point(1.0), -1.0)))
+    table = verdicts.verdict_table([SPHEROIDS, waiting], faster(1.3, scatter=0.1), BOTH, RATE).set_index("claim")
+    assert table.loc["spheroids_mix_faster", "p_agree_holm"] == pytest.approx(
+        2 * table.loc["spheroids_mix_faster", "p_agree"]
+    )
+    assert np.isnan(table.loc["waiting", "p_agree_holm"]) and table.loc["waiting", "verdict"].startswith("none yet")
+
+
 def test_a_paired_claim_compares_each_bed_with_itself():
     claim = next(c for c in repro_claims.claims() if c.name == "rate_rises_with_rpm")
     beds = [f"bed_{k}" for k in range(4)]
@@ -110,6 +119,7 @@ def stiffness_rows(E, sigma, rates, c0, angle):
             D=0.1,
             E=E,
             bed=f"b{E}{sigma}{k}",
+            replicate=k + 1,
             mixing_rate_per_s=r,
             initial_packing_fraction=c,
             angle_of_repose_deg=a,
@@ -132,6 +142,17 @@ def test_the_energy_claims_get_their_own_stiffness():
     table = stiffness_table(1.0)
     assert set(table["kind"]) == {repro_claims.MIXING, repro_claims.ENERGY}
     assert verdicts.adopted(table, 4) == {repro_claims.MIXING: 5e6, repro_claims.ENERGY: None}, "no energies measured"
+
+
+def test_a_claims_later_seeds_of_a_stiffness_point_do_not_move_the_check():
+    records = []
+    for sigma in (1.0, 1.5):
+        base = dict(rates=[0.2, 0.21, 0.19, 0.2], c0=[0.6, 0.61, 0.59, 0.6], angle=[30.0, 31.0, 29.0, 30.0])
+        records += stiffness_rows(1e8, sigma, **base) + stiffness_rows(5e6, sigma, **base)
+    table = pd.DataFrame(records)
+    later = table[table["E"] == 5e6].assign(replicate=table["replicate"] + 4, mixing_rate_per_s=0.5)
+    before = verdicts.stiffness_table(table, RATE, (5e6, 1e8))
+    pd.testing.assert_frame_equal(verdicts.stiffness_table(pd.concat([table, later]), RATE, (5e6, 1e8)), before)
 
 
 def test_the_softest_stiffness_that_keeps_the_results_is_adopted():
