@@ -163,7 +163,10 @@ def stiffness_table(table: pd.DataFrame, rate: str, energies: tuple[float, ...])
                 pick = log_values if logarithmic else _plain
                 a, b = pick(rows_E, metric), pick(reference, metric)
                 row = dict(sigma=point.sigma, E=E, kind=kind, metric=metric, scale="log" if logarithmic else "plain")
-                row.update(seeds=len(a), reference_seeds=len(b), mean=_mean(rows_E, metric))
+                # seeds: the runs; a run whose metric is missing (t90 never reached, say) counts, so that one such
+                # run does not hold the decision back for ever; the contrast uses the values there are
+                row.update(seeds=len(rows_E), reference_seeds=len(reference), values=len(a), reference_values=len(b))
+                row.update(mean=_mean(rows_E, metric))
                 if len(a) >= MIN_SEEDS and len(b) >= MIN_SEEDS and E != STIFFNESS_REFERENCE_E:
                     found = linear_contrast([a, b], [1.0, -1.0])
                     interval = found.interval()
@@ -192,8 +195,10 @@ def adopted_stiffness(stiffness: pd.DataFrame, required_seeds: int, kind: str = 
     candidates = sorted(e for e in stiffness["E"].unique() if e < STIFFNESS_REFERENCE_E) if len(stiffness) else []
     for E in candidates:
         rows = stiffness[stiffness["E"] == E]
-        if len(rows) == 0 or (rows["seeds"] < required_seeds).any() or (rows["reference_seeds"] < required_seeds).any():
-            return None
+        runs = pd.concat([rows["seeds"], rows["reference_seeds"]])
+        values = pd.concat([rows["values"], rows["reference_values"]])
+        if len(rows) == 0 or (runs < required_seeds).any() or (values < MIN_SEEDS).any():
+            return None  # not all its runs yet, or a metric with too few values to compare
         if rows["agrees"].fillna(False).astype(bool).all():
             return float(E)
     return STIFFNESS_REFERENCE_E if candidates else None  # no softer E agrees: the reference's own

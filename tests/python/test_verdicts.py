@@ -163,3 +163,15 @@ def test_the_softest_stiffness_that_keeps_the_results_is_adopted():
     soft = table[(table["E"] == 5e6) & (table["metric"] == RATE)]
     assert (soft["agrees"]).all() and soft["difference"].abs().max() < 1e-12
     assert table[table["E"] == 1e9]["seeds"].eq(0).all() and math.isnan(table[table["E"] == 1e9]["mean"].iloc[0])
+
+
+def test_a_run_that_never_reached_t90_does_not_hold_the_decision_back():
+    records = []
+    for sigma in (1.0, 1.5):
+        base = dict(rates=[0.2, 0.21, 0.19, 0.2], c0=[0.6, 0.61, 0.59, 0.6], angle=[30.0, 31.0, 29.0, 30.0])
+        records += stiffness_rows(1e8, sigma, **base)
+        records += stiffness_rows(5e6, sigma, **dict(base, rates=[0.2, 0.21, 0.19, math.nan]))
+    table = verdicts.stiffness_table(pd.DataFrame(records), RATE, (5e6, 1e8))
+    soft = table[(table["E"] == 5e6) & (table["metric"] == RATE)]
+    assert soft["seeds"].eq(4).all() and soft["values"].eq(3).all()
+    assert verdicts.adopted_stiffness(table, required_seeds=4) == 5e6
