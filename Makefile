@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study repro ablation ablation-cost test lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -102,6 +102,10 @@ bench-stability: bench-build
 
 bench-timestep: liggghts
 	$(PYTHON) tests/bench/timestep_stability.py $(BENCH_ARGS)
+
+# Gold self-tests (tests/gold/scenes.py): run every scene again, print what moved, rewrite the files.
+rebaseline: liggghts
+	$(PYTHON) tests/gold/scenes.py rebaseline
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts
