@@ -117,7 +117,10 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
         formats = {c: percent for c in ("ratio", "ratio_ci95_low", "ratio_ci95_high")}
         formats.update({c: g3 for c in ("p_agree_holm", "p_small_holm", "power")})
         found["claims"] = markdown(claims_table[claim_columns], formats)
-    runs = table[["name", "rotation_s", "t80_s", "t90_s", rate, "initial_packing_fraction", "angle_of_repose_deg"]]
+    checks = ["tau_rate_per_s"] if rate != "tau_rate_per_s" else ["mixing_rate_per_s"]  # the other rate, beside it
+    runs = table[
+        ["name", "rotation_s", "t80_s", "t90_s", rate, *checks, "initial_packing_fraction", "angle_of_repose_deg"]
+    ]
     runs = runs.assign(cpu_h=table["cpu_time_s"] / 3600, build=table["build"]) if len(table) else runs
     found["runs"] = markdown(runs, {c: g3 for c in runs.columns if c not in ("name", "build")})
     found["cost"] = markdown(costs, {"cpu_per_particle_step_s": g3, "E": g3})
