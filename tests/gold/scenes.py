@@ -117,16 +117,16 @@ def mpi_env() -> dict:
     return env
 
 
-def run_scene(name: str, workdir: Path) -> pd.DataFrame:
-    """Runs the scene in workdir (np 1) and returns its table: the deck's trajectory, or for a drum the
-    last frame of its dumps sorted by id."""
+def run_scene(name: str, workdir: Path, np_ranks: int = 1) -> pd.DataFrame:
+    """Runs the scene in workdir (np 1 unless told) and returns its table: the deck's trajectory, or for a
+    drum the last frame of its dumps sorted by id."""
     deck, variables, output, _ = SCENES[name]
     variables = dict(variables)
     if output == "dump":
         variables["out"] = workdir / "out"
     else:
         variables["out"] = workdir / output
-    command = ["mpirun", "-np", "1", str(LIGGGHTS), "-in", str(DECKS / deck), "-log", str(workdir / "log.liggghts")]
+    command = ["mpirun", "-np", str(np_ranks), str(LIGGGHTS), "-in", str(DECKS / deck), "-log", str(workdir / "log.liggghts")]
     # (DECKS / deck is deck itself when deck is an absolute path)
     for key, value in variables.items():
         command += ["-var", key, str(value)]
