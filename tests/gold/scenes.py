@@ -126,8 +126,9 @@ def run_scene(name: str, workdir: Path, np_ranks: int = 1) -> pd.DataFrame:
         variables["out"] = workdir / "out"
     else:
         variables["out"] = workdir / output
-    command = ["mpirun", "-np", str(np_ranks), str(LIGGGHTS), "-in", str(DECKS / deck), "-log", str(workdir / "log.liggghts")]
-    # (DECKS / deck is deck itself when deck is an absolute path)
+    log = workdir / "log.liggghts"
+    # DECKS / deck is deck itself when deck is an absolute path
+    command = ["mpirun", "-np", str(np_ranks), str(LIGGGHTS), "-in", str(DECKS / deck), "-log", str(log)]
     for key, value in variables.items():
         command += ["-var", key, str(value)]
     proc = subprocess.run(command, cwd=workdir, env=mpi_env(), capture_output=True, text=True, timeout=300)
