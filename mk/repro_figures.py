@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullLocator
 
 from mk.repro_claims import ENERGY, MIXING
 from postprocess.replicates import mean_interval
@@ -70,8 +71,11 @@ def draw(ax, table: pd.DataFrame, x: str, metric: str, group: str, paper: str, l
             capsize=3,
             label=f"{GROUP_NAMES.get(group, group)} {key:g} (seeds {seeds})",
         )
-    if logx:
+    if logx:  # sigma on a log scale (0.5 and 2 equally far from the sphere), ticked at the values run
         ax.set_xscale("log")
+        ax.xaxis.set_major_locator(FixedLocator(sorted(data["x"].unique())))
+        ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_locator(NullLocator())
     ax.set_xlabel(LABELS.get(x, x))
     ax.set_ylabel(LABELS.get(metric, metric))
     ax.set_title(f"paper: {paper}", fontsize=8)
