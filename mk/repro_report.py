@@ -101,7 +101,10 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
     found["status"] = (
         f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours (np 2, as recorded).\n"
         f"- Headline rate statistic: `{rate}` (the least scatter between seeds in the stiffness check's runs, table"
-        " below; it stays as chosen once the check has all its seeds).\n" + stiffness_text(decided.E)
+        " below; it stays as chosen once the check has all its seeds).\n"
+        + stiffness_text(decided.E)
+        + f"- Beds at rest before rotation: {int((table['at_rest'] == 1).sum())} of {len(table)} runs' beds, after "
+        f"{table['settle_time_s'].min():.2f}–{table['settle_time_s'].max():.2f} s of settling (`bed_info.json`).\n"
     )
     found["statistic"] = markdown(decided.scatter, {"pooled_log_sd": g3})
     found["stiffness"] = markdown(stiffness_display(decided.stiffness))
