@@ -41,10 +41,11 @@ def deadline(text: str | None) -> float:
     return when.timestamp()
 
 
-def fits(job, np_ranks: int, until: float) -> bool:
-    """The job's estimated wall time at np_ranks ends before `until` (a job list started later, on another
-    machine, has none of this one's checkpoints: a job cut off by the session's end is lost)."""
-    wall = cost.estimated_cpu_s(job) / (np_ranks * PARALLEL_EFFICIENCY)
+def fits(job, np_ranks: int, until: float, costs: dict | None = None) -> bool:
+    """The job's estimated wall time at np_ranks (costs: measured CPU per particle-step, as the plan's)
+    ends before `until` (a job list started later, on another machine, has none of this one's
+    checkpoints: a job cut off by the session's end is lost)."""
+    wall = cost.estimated_cpu_s(job, costs) / (np_ranks * PARALLEL_EFFICIENCY)
     return not math.isfinite(until) or time.time() + wall <= until
 
 
@@ -78,12 +79,13 @@ def main(argv=None) -> None:
         binary, build = repro_jobs.frozen_binary(RESULTS)
         print(f"repro: running {binary} (build {build})", flush=True)
         until = deadline(getattr(args, "until", None))
+        costs = repro_plan.measured_costs(repro_plan.kept_table(KEPT))
 
         def run_one(job):
             if (KEPT / job.name / "result.json").exists():
                 print(f"repro: {job.name}: kept, skipped")
                 return
-            if not fits(job, args.np, until):
+            if not fits(job, args.np, until, costs):
                 print(f"repro: {job.name}: would not finish before --until, left for later", flush=True)
                 return
             joblist.run_job(

@@ -166,7 +166,15 @@ def run_until_reached(job: Job, job_dir: Path) -> Job | None:
 # ---------------------------------------------------------------- the build a job list runs
 
 
-ENGINE_SOURCES = ("liggghts_src_patch", "mk/liggghts.mk", "mk/fetch_liggghts.sh")
+# what build/liggghts is built from (not the patches' and styles' documentation)
+ENGINE_SOURCES = (
+    "liggghts_src_patch/addon",
+    "liggghts_src_patch/patches/*.patch",
+    "liggghts_src_patch/apply.sh",
+    "liggghts_src_patch/style_contact_model_user.whitelist",
+    "mk/liggghts.mk",
+    "mk/fetch_liggghts.sh",
+)
 
 
 def build_commit() -> str:
