@@ -44,7 +44,7 @@ def deadline(text: str | None) -> float:
 def fits(job, np_ranks: int, until: float, costs: dict | None = None) -> bool:
     """The job's estimated wall time at np_ranks (costs: measured CPU per particle-step, as the plan's)
     ends before `until` (a job list started later, on another machine, has none of this one's
-    checkpoints: a job cut off by the session's end is lost)."""
+    checkpoints: a job cut off by the stop is lost)."""
     wall = cost.estimated_cpu_s(job, costs) / (np_ranks * PARALLEL_EFFICIENCY)
     return not math.isfinite(until) or time.time() + wall <= until
 

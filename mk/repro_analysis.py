@@ -24,6 +24,7 @@ from scipy.special import erf, erfinv
 from mk import repro_jobs
 from postprocess.energy import PAPER_WINDOW_S
 from postprocess.mixing_rate import MixingRateFit, time_to_level
+from postprocess.run_info import read_run_info
 from postprocess.velocity import classify_layers, layer_shares
 
 X90 = float(erfinv(0.9))
@@ -110,7 +111,7 @@ def job_metrics(folder: Path) -> dict:
     if field.exists():
         shares = paper_layer_shares(pd.read_csv(field), row["rpm"], 0.5 * row["D"])
         row.update({f"{layer}_layer_share": share for layer, share in shares.items()})
-    info = json.loads((folder / "run_info.json").read_text())
+    info = read_run_info(folder)
     # the fill and the settling count only for the job that made its bed (the others started from it)
     bed_steps = 0.0 if result.get("resumed_at_rotate") else (v["fill_time"] + row["settle_time_s"]) / info["dt"]
     steps = row["rotation_s"] / info["dt"] + bed_steps
@@ -122,6 +123,12 @@ def results_table(kept: Path) -> pd.DataFrame:
     """Every kept job under `kept`, one row each, in name order."""
     folders = sorted(path.parent for path in kept.glob("*/result.json"))
     return pd.DataFrame([job_metrics(folder) for folder in folders])
+
+
+def pooled_log_sd(groups: list[np.ndarray]) -> float:
+    """The pooled within-group standard deviation of groups of log values (NaN without two in a group)."""
+    dof = sum(len(g) - 1 for g in groups)
+    return math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
 
 
 def stiffness_check_runs(table: pd.DataFrame) -> pd.DataFrame:
@@ -146,8 +153,7 @@ def headline_statistic(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
         values = table[["point", name]].replace([np.inf, -np.inf], np.nan).dropna() if len(table) else table
         values = values[values[name] > 0] if len(values) else values
         groups = [np.log(g[name].to_numpy()) for _, g in values.groupby("point") if len(g) >= 2] if len(values) else []
-        dof = sum(len(g) - 1 for g in groups)
-        pooled = math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
+        pooled = pooled_log_sd(groups)
         rows.append(dict(statistic=name, points=len(groups), seeds=sum(len(g) for g in groups), pooled_log_sd=pooled))
     scatter = pd.DataFrame(rows)
     finite = scatter.dropna(subset=["pooled_log_sd"])

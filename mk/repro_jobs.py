@@ -28,6 +28,7 @@ from postprocess.geometry import default_cell_size
 from postprocess.lacey import LaceyIndex
 from postprocess.readers import read_frames
 from postprocess.report import RunDescription, write_demo_report
+from postprocess.run_info import RUN_INFO, read_run_info
 from postprocess.velocity import VelocityField
 
 SCHEMA_VERSION = 2  # result.json's layout: 2 adds schema_version, build, bed and paper_rpm
@@ -45,7 +46,7 @@ EXTEND_S = 2.5
 MAX_ROTATION_S = 30.0
 REACHED = 0.9
 KEPT = ("result.json", "lacey.csv", "energy.csv", "sliding_layer.csv", "velocity_field.csv", "summary.json")
-KEPT_FROM_RUN = ("run_info.json",)
+KEPT_FROM_RUN = (RUN_INFO,)
 KEPT_FROM_BED = ("bed_info.json",)
 
 
@@ -124,8 +125,7 @@ def cheapest_first(jobs: list[Job], cost, pair: int = 2) -> list[Job]:
 
 def run_info(job_dir: Path) -> dict:
     """The run_info.json the deck wrote at the start of the rotation ({} before it)."""
-    path = job_dir / "run_info.json"
-    return json.loads(path.read_text()) if path.exists() else {}
+    return read_run_info(job_dir) if (job_dir / RUN_INFO).exists() else {}
 
 
 def lacey_curve(job_dir: Path):

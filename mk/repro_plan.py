@@ -75,8 +75,7 @@ def seed_scatter(table: pd.DataFrame, rate: str, E: float | None = None) -> floa
             values = verdicts.log_values(verdicts.point_rows(table, point, value), rate)
             if len(values) >= 2:
                 groups.append(values.to_numpy())
-    dof = sum(len(g) - 1 for g in groups)
-    return math.sqrt(sum(((g - g.mean()) ** 2).sum() for g in groups) / dof) if dof else math.nan
+    return repro_analysis.pooled_log_sd(groups)
 
 
 def minimal_set_cpu_h(kept: Path, E: float, seeds: int) -> float:
