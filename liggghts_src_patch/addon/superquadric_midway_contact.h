@@ -41,6 +41,7 @@ struct Diagnostics {
   std::uint64_t failures = 0;         // FAILED results (no force)
   std::uint64_t closedFormSolves = 0; // sphere-sphere pairs, no iteration
   std::uint64_t prescreened = 0;      // rejected by a support-function or bounding-box test, no iteration
+  std::uint64_t culled = 0;           // skipped: a separation certificate proved the pair still apart
   std::uint64_t failedTouching = 0;   // FAILED solves of touching pairs: no force this step, history kept
   std::uint64_t wallSolves = 0;       // wall contacts solved (planes, cylinders, mesh faces and edges)
   std::uint64_t wallFailures = 0;     // FAILED wall contacts (no force)

@@ -65,25 +65,30 @@ inline void requireFiniteAndInside(LAMMPS_NS::LAMMPS * lmp)
 // Collective: every rank destroys its models together (at exit, or by pair_style / unfix).
 inline void printSolverSummary(LAMMPS_NS::LAMMPS * lmp, const Diagnostics & d, bool walls)
 {
-  unsigned long long local[] = {d.closedFormSolves, d.prescreened, d.coldSolves, d.coldIterations, d.warmSolves,
+  unsigned long long local[] = {d.closedFormSolves, d.prescreened, d.culled, d.coldSolves, d.coldIterations, d.warmSolves,
                                 d.warmIterations, d.dampedFallbacks, d.robustFallbacks, d.failures, d.failedTouching,
                                 d.wallSolves, d.wallFallbacks, d.wallFailures, d.meshDuplicates, d.degenerateTriangles};
   const int count = sizeof local / sizeof local[0];
   unsigned long long t[count];
   MPI_Allreduce(local, t, count, MPI_UNSIGNED_LONG_LONG, MPI_SUM, lmp->world);
-  if (lmp->comm->me != 0) return;
+  // from MPI, not lmp->comm: LAMMPS deletes comm before force, whose pair style runs this at exit
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(lmp->world, &rank);
+  MPI_Comm_size(lmp->world, &ranks);
+  if (rank != 0) return;
   auto mean = [](unsigned long long sum, unsigned long long n) { return n ? double(sum) / double(n) : 0.0; };
   char line[700];
-  if (!walls && t[0] + t[1] + t[2] + t[4] > 0)
+  if (!walls && t[0] + t[1] + t[2] + t[3] + t[5] > 0)
     snprintf(line, sizeof line, "surface superquadric/midway, pairs (sum over %d ranks): %llu closed-form sphere solves, "
              "%llu pre-screen rejections, %llu cold solves (mean %.2f Newton iterations), %llu warm solves (mean %.2f), "
-             "%llu line-searched and %llu bisection fallbacks, %llu failures (%llu of touching pairs, history kept)\n",
-             lmp->comm->nprocs, t[0], t[1], t[2], mean(t[3], t[2]), t[4], mean(t[5], t[4]), t[6], t[7], t[8], t[9]);
-  else if (walls && t[10] > 0)
+             "%llu line-searched and %llu bisection fallbacks, %llu failures (%llu of touching pairs, history kept), "
+             "%llu culled pairs\n",
+             ranks, t[0], t[1], t[3], mean(t[4], t[3]), t[5], mean(t[6], t[5]), t[7], t[8], t[9], t[10], t[2]);
+  else if (walls && t[11] > 0)
     snprintf(line, sizeof line, "surface superquadric/midway, walls (sum over %d ranks): %llu wall contact solves, "
              "%llu cylinder refinements, %llu failures, %llu mesh triangles skipped as the same flat patch, "
              "%llu contacts with degenerate triangles skipped\n",
-             lmp->comm->nprocs, t[10], t[11], t[12], t[13], t[14]);
+             ranks, t[11], t[12], t[13], t[14], t[15]);
   else
     return;
   if (lmp->screen) fputs(line, lmp->screen);

@@ -77,6 +77,7 @@ SURFACE_MODEL(SURFACE_SUPERQUADRIC_MIDWAY,superquadric/midway,6)
 #include "pair_gran.h"
 #include "primitive_wall_definitions.h"
 #include "tri_mesh.h"
+#include "superquadric_midway_culling.h"
 #include "superquadric_midway_kernels.h"
 #include "superquadric_midway_mesh_patches.h"
 #include "superquadric_midway_model_inputs.h"
@@ -106,7 +107,8 @@ namespace ContactModels
     int reff_offset;
     int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
     int gradient_offset;  // flag (0: none), then force on i and torques on i, j per unit Hertz force
-    int history_end;    // history values [gradient_offset + GRADIENT_VALUES, history_end) belong to the other models
+    int certificate_offset;  // a SeparationCertificate of an apart pair (superquadric_midway_culling.h)
+    int history_end;    // history values [certificate_offset + CERTIFICATE_VALUES, history_end) belong to the other models
     bool wallModel;     // the model of a fix wall/gran (else of pair gran)
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
@@ -115,6 +117,7 @@ namespace ContactModels
     sqmidway::ParticleCache own_cache;  // used with stock atom_style superquadric
     sqmidway::ParticleCache * cache;    // atom_style superquadric/midway's, or own_cache
     sqmidway::FlatPatchClaims patchClaims;  // meshes: the flat patches each particle touches in this pass
+    std::vector<double> extents;  // in a pass, each particle's largest extent (separationCulling)
     bool warned_degenerate;
 
     const sqmidway::Shape & shapeOf(int k)
@@ -155,7 +158,7 @@ namespace ContactModels
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
         SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL),
         warned_failure(false), inPass(false), cache(&own_cache), warned_degenerate(false),
-        curvatureCapFactor(10.0), energyConsistent(true)
+        curvatureCapFactor(10.0), energyConsistent(true), separationCulling(true)
     {
       if (!atom->superquadric_flag)
         error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
@@ -179,6 +182,9 @@ namespace ContactModels
                                 "sqmidway_tiz", "sqmidway_tjx", "sqmidway_tjy", "sqmidway_tjz"})
         hsetup->add_history_value(name, "0");
       cmb->add_history_offset("sqmidway_gradient", gradient_offset);
+      certificate_offset = hsetup->add_history_value("sqmidway_cull_margin", "0");
+      for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
+        hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
       cmb->add_history_offset("primitive_wall_resolver", warm_offset);  // a capability flag for fix wall/gran
     }
 
@@ -187,10 +193,12 @@ namespace ContactModels
     inline void registerSettings(Settings & settings)
     {
       static const SqmidwayInputs::Keyword keywords[] = {{"curvatureCapFactor", SqmidwayInputs::NUMBER},
-                                                         {"energyConsistent", SqmidwayInputs::ON_OFF}};
+                                                         {"energyConsistent", SqmidwayInputs::ON_OFF},
+                                                         {"separationCulling", SqmidwayInputs::ON_OFF}};
       SqmidwayInputs::checkKeywordValues(input, error, "surface superquadric/midway", keywords);
       settings.registerDoubleSetting("curvatureCapFactor", curvatureCapFactor, 10.0);
       settings.registerOnOff("energyConsistent", energyConsistent, true);
+      settings.registerOnOff("separationCulling", separationCulling, true);
     }
 
     inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase *)
@@ -214,6 +222,13 @@ namespace ContactModels
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
       if (!inPass) cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
+      const double state = hist ? hist[warm_offset + WARM_STATE] : STATE_NONE;
+      if (separationCulling && hist && state == STATE_APART && stillApart(a, b, &hist[certificate_offset])) {
+        ++diag.culled;  // the certificate proves the pair apart: its history stays as the pre-screen left it
+        recordSolve(sidata.i, 0, 0, false);
+        if (sidata.j < atom->nlocal) recordSolve(sidata.j, 0, 0, false);
+        return false;
+      }
       const sqmidway::Shape & shapeA = inPass ? prepared(a) : shapeOf(a);
       const sqmidway::Shape & shapeB = inPass ? prepared(b) : shapeOf(b);
       const sqmidway::Pose & poseA = inPass ? cache->preparedPose(a) : poseOf(a, shapeA);
@@ -221,7 +236,6 @@ namespace ContactModels
 
       sqmidway::MidwayPoint warm;
       warm.mu = 0.0;  // no midway point unless the history has one
-      const double state = hist ? hist[warm_offset + WARM_STATE] : STATE_NONE;
       if (hist) {
         if (state > 0.5) {
           warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
@@ -244,6 +258,10 @@ namespace ContactModels
           if (!sqmidway::isUsable(warm)) hist[warm_offset + WARM_MU] = 0.0;
           for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
           hist[warm_offset + WARM_AXIS] = verdict + 1;
+          if (separationCulling)
+            sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
+                                                                  atom->quaternion[b], verdict, warmStart),
+                                       &hist[certificate_offset]);
         }
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
         return false;
@@ -272,6 +290,11 @@ namespace ContactModels
           hist[warm_offset + WARM_DMU] = c.midway.muChange;
         }
         hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
+        hist[certificate_offset] = 0.0;
+        if (separationCulling && !spheres && c.status == sqmidway::ContactStatus::NO_CONTACT && usable)  // spheres: closed form is cheaper
+          sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
+                                                                atom->quaternion[b], -1, &c.midway),
+                                     &hist[certificate_offset]);
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
@@ -322,6 +345,12 @@ namespace ContactModels
       cache->beginPass();
       inPass = true;
       sqmidway::requireFiniteAndInside(lmp);
+      if (separationCulling) {  // one sweep, so that a culled pair reads two doubles and no shape
+        extents.resize(atom->nlocal + atom->nghost);
+        for (int k = 0; k < atom->nlocal + atom->nghost; ++k)
+          extents[k] = sqmidway::largestExtent(atom->shape[k][0], atom->shape[k][1], atom->shape[k][2],
+                                               atom->blockiness[k][0], atom->blockiness[k][1]);
+      }
     }
     const sqmidway::Shape & prepared(int k)
     {
@@ -340,6 +369,20 @@ namespace ContactModels
     inline void tally_pw(double, int, int, int) {}
 
   private:
+    // The pair (a, b) in canonical order is still apart by its certificate (history values `certificate`),
+    // judged from the centres, quaternions and shapes alone, before any pose is built.
+    bool stillApart(int a, int b, const double * certificate)
+    {
+      if (!(certificate[0] > 0.0)) return false;
+      const double * const xa = atom->x[a], * const xb = atom->x[b];
+      const sqmidway::Vec3 offset{xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+      const double extentA = inPass ? extents[a] : sqmidway::largestExtent(shapeOf(a));
+      const double extentB = inPass ? extents[b] : sqmidway::largestExtent(shapeOf(b));
+      return sqmidway::stillSeparated(sqmidway::loadCertificate(certificate), offset,
+                                      sqmidway::unitQuaternion(atom->quaternion[a]),
+                                      sqmidway::unitQuaternion(atom->quaternion[b]), extentA, extentB);
+    }
+
     // A pair that does not touch: what surfacesClose does for spheres, which LIGGGHTS never calls for
     // superquadrics. The other models' history (e.g. the tangential spring) restarts from zero, and
     // the contact flag is cleared so that the pair's history is dropped at the next neighbour-list
@@ -348,7 +391,7 @@ namespace ContactModels
     void separated(SurfacesIntersectData & sidata)
     {
       if (sidata.contact_history)
-        for (int k = gradient_offset + GRADIENT_VALUES; k < history_end; ++k) sidata.contact_history[k] = 0.0;
+        for (int k = certificate_offset + sqmidway::CERTIFICATE_VALUES; k < history_end; ++k) sidata.contact_history[k] = 0.0;
       if (sidata.contact_flags) *sidata.contact_flags = 0;
     }
 
@@ -400,7 +443,7 @@ namespace ContactModels
       if (double * const hist = sidata.contact_history) {
         hist[gradient_offset] = 0.0;
         hist[reff_offset] = sidata.radi;
-        for (int k = gradient_offset + GRADIENT_VALUES; k < history_end; ++k) hist[k] = 0.0;
+        for (int k = certificate_offset + sqmidway::CERTIFICATE_VALUES; k < history_end; ++k) hist[k] = 0.0;
       }
     }
 
@@ -533,6 +576,7 @@ namespace ContactModels
   protected:
     double curvatureCapFactor;
     bool energyConsistent;
+    bool separationCulling;
   };
 }
 }

@@ -6,7 +6,7 @@
 Runs the scene of tests/bench/scene_bench.py (drum, N = 500, dt = 0.2 t_Rayleigh, 30 rpm, np 1) from its
 cached settled bed (the bench prepares it, untimed, if it is missing) under `perf record` (sampling, no
 call graph), then sums the samples of each symbol into groups by name: the add-on's gauge evaluations,
-surface geometry (ray distance, curvature, support points), Newton, pre-screens, gradient, the surface
+surface geometry (ray distance, curvature, support points), Newton, culling, pre-screens, gradient, the surface
 model wrapper and cache, the other contact models, stock's superquadric solver, the integrator, neighbour
 lists, communication, libm and the rest. Prints the groups as % of all samples of the LIGGGHTS process,
 and with --csv writes them. Needs `perf` (Debian package linux-perf). A script that prints numbers, not a test.
@@ -30,6 +30,11 @@ import scene_bench  # noqa: E402
 # First match wins; the patterns are matched against perf's demangled symbol names (they also cover the
 # names of earlier builds, for --binary: contactGradient, boundingBoxesOverlap).
 GROUPS = [
+    (
+        "add-on: culling",
+        r"stillSeparated|stillApart|motionSince|rotationChordBound|unitQuaternion|issueCertificate|separationGap"
+        r"|boundingBoxGap|storeCertificate|loadCertificate|largestExtent",
+    ),
     ("add-on: pre-screens", r"prescreenPair|prescreenedContact|boundingBox|separatedAlong|supportFunction"),
     ("add-on: gradient", r"potentialGradient|contactGradient|meanCurvatureGradient|solveTransposed|solveMidwayAdjoint"),
     (
@@ -93,7 +98,7 @@ def group_of(symbol: str) -> str:
 
 
 def profile(args) -> pd.DataFrame:
-    bed = scene_bench.prepared_drum(args.model, args.sigma, 2.0, "mesh", args, args.binary)
+    bed = scene_bench.prepared_drum(args.model, args.sigma, 2.0, args.drum_wall, args, args.binary)
     with tempfile.TemporaryDirectory() as scratch:
         data = Path(scratch) / "perf.data"
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -115,18 +120,9 @@ def profile(args) -> pd.DataFrame:
             str(Path(scratch) / "log.liggghts"),
         ]
         variables = dict(
-            scene_bench.DRUM,
+            scene_bench.rotation_variables(args.model, args.sigma, 2, args.drum_wall, bed, scratch, args),
             root=scene_bench.REPO,
             thermo_every=100000,
-            model=args.model,
-            sigma=args.sigma,
-            n=2,
-            drum_wall="mesh",
-            start="rotate",
-            out=bed,
-            dt_fraction=args.dt_fraction,
-            revolutions=args.rotate * scene_bench.DRUM["rpm"] / 60.0,
-            dump_every_s=1e3,
         )
         for name, value in variables.items():
             cmd += ["-var", name, str(value)]
@@ -174,6 +170,9 @@ def main() -> None:
     parser.add_argument("--model", default="addon")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--N", type=int, default=500)
+    parser.add_argument(
+        "--drum-wall", choices=["mesh", "primitive"], default="mesh", help="the STL shell or the analytic cylinder"
+    )
     parser.add_argument("--dt-fraction", type=float, default=0.2)
     parser.add_argument("--fill", type=float, default=0.4)
     parser.add_argument("--settle", type=float, default=0.1)

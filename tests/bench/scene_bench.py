@@ -85,7 +85,7 @@ def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: P
     if not (out / "settled.restart").exists():
         out.mkdir(parents=True, exist_ok=True)
         print(f"  preparing the drum bed {out.name} (untimed)", flush=True)
-        # the deck always ends with the rotate stage; 1e-9 revolutions make it one step (0 divides by 0)
+        # fill, then settle for exactly --settle seconds (not on until at rest), and stop with the bed
         run_deck(
             "in.drum_periodic",
             dict(
@@ -99,13 +99,33 @@ def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: P
                 dt_fraction=args.dt_fraction,
                 fill_time=args.fill,
                 settle_time=args.settle,
-                revolutions=1e-9,
+                settle_max_time=args.settle,
+                stop_after="settle",
             ),
             1,
             str(out),
             binary,
         )
     return out
+
+
+def rotation_variables(model: str, sigma: float, n: float, wall: str, bed: Path, out: str, args) -> dict:
+    """The deck variables of the timed stage: --rotate seconds of rotation from the settled bed in `bed`,
+    writing to `out`; the rotation is one dump interval long, so its only dumps are its ends."""
+    return dict(
+        DRUM,
+        model=model,
+        sigma=sigma,
+        n=n,
+        N=args.N,
+        drum_wall=wall,
+        start="rotate",
+        bed=bed,
+        out=out,
+        dt_fraction=args.dt_fraction,
+        revolutions=args.rotate * DRUM["rpm"] / 60.0,
+        dump_every_s=args.rotate,
+    )
 
 
 def run_scene(
@@ -133,24 +153,8 @@ def run_scene(
             )
         else:
             bed = prepared_drum(model, sigma, n, wall, args, binary)
-            # a rotation of --rotate seconds from the settled bed; its only dump is the first frame
             stdout = run_deck(
-                "in.drum_periodic",
-                dict(
-                    DRUM,
-                    model=model,
-                    sigma=sigma,
-                    n=n,
-                    drum_wall=wall,
-                    start="rotate",
-                    out=bed,
-                    dt_fraction=args.dt_fraction,
-                    revolutions=args.rotate * DRUM["rpm"] / 60.0,
-                    dump_every_s=1e3,
-                ),
-                np_,
-                scratch,
-                binary,
+                "in.drum_periodic", rotation_variables(model, sigma, n, wall, bed, scratch, args), np_, scratch, binary
             )
     loops = LOOP.findall(stdout)
     if not loops:

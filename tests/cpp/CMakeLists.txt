@@ -26,7 +26,8 @@ add_executable(sq_kernel_tests
   test_friction.cpp
   test_overlap_gradient.cpp
   test_wall_gradient.cpp
-  test_fast_paths.cpp)
+  test_fast_paths.cpp
+  test_culling.cpp)
 target_include_directories(sq_kernel_tests PRIVATE ${ADDON_DIR})
 target_compile_options(sq_kernel_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(sq_kernel_tests PRIVATE GTest::gtest_main)

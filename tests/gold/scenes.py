@@ -117,11 +117,11 @@ def mpi_env() -> dict:
     return env
 
 
-def run_scene(name: str, workdir: Path, np_ranks: int = 1) -> pd.DataFrame:
-    """Runs the scene in workdir (np 1 unless told) and returns its table: the deck's trajectory, or for a
-    drum the last frame of its dumps sorted by id."""
+def run_scene(name: str, workdir: Path, np_ranks: int = 1, overrides: dict | None = None) -> pd.DataFrame:
+    """Runs the scene in workdir (np 1 unless told; `overrides` replace or add deck variables) and returns
+    its table: the deck's trajectory, or for a drum the last frame of its dumps sorted by id."""
     deck, variables, output, _ = SCENES[name]
-    variables = dict(variables)
+    variables = {**variables, **(overrides or {})}
     if output == "dump":
         variables["out"] = workdir / "out"
     else:
