@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test test-slurm lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -106,6 +106,11 @@ bench-timestep: liggghts
 # Gold self-tests (tests/gold/scenes.py): run every scene again, print what moved, rewrite the files.
 rebaseline: liggghts
 	$(PYTHON) tests/gold/scenes.py rebaseline
+
+# The job arrays run by a real Slurm: a one-node cluster on this machine (mk/slurm_local.sh, root),
+# an array of three smoke-scale jobs and a cancelled task resumed (tests/slurm, about 7 minutes).
+test-slurm: liggghts
+	SQDRUM_SLURM_TEST=1 $(PYTHON) -m pytest -q tests/slurm
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts

@@ -3,16 +3,17 @@
     python mk/study.py list      --scale demo|paper
     python mk/study.py run       --scale demo --np 2 [--only NAME ...] [--dry-run]
     python mk/study.py run-one   --scale paper --index K --np 64     (one job, e.g. a Slurm task)
-    python mk/study.py slurm     --scale paper --ntasks 64 --time 48:00:00 -o study.sbatch
-    python mk/study.py aggregate --scale demo
+    python mk/study.py slurm     --scale paper --ntasks 64 --time 48:00:00 -o study.sbatch [--only NAME ...]
+    python mk/study.py aggregate --scale demo                     (after an array: its tasks leave it out)
 
 Studies (Wang & Ji 2019, sections 4-5): mixing rate against rpm (spheres,
 sigma 0.5 and 3), against fill level (drum diameter at fixed N), against sigma,
 and the packing fraction against sigma (periodic box beds, and C0 of every
 settled drum bed). Scales demo and paper run each point once with stock's
-contact laws; the claims of the paper are tested with its own model by the
-repro job list (python -m mk.repro, docs/reproduction.md). R_m follows the
-paper (I0 = 0, If = 1), fitted over the same seconds of rotation in every job
+contact laws (scale smoke: seconds per job, for the real Slurm test); the
+claims of the paper are tested with its own model by the repro job list
+(python -m mk.repro, docs/reproduction.md). R_m follows the paper
+(I0 = 0, If = 1), fitted over the same seconds of rotation in every job
 (fit_window_s), with a moving-block bootstrap interval (ci95_low, ci95_high); see
 postprocess/README.md. Jobs run through mk/joblist.py (done when result.json
 exists; an interrupted job continues from its latest checkpoint and keeps its
@@ -38,6 +39,22 @@ SCALES = {
         drum=dict(N=300, L=0.02, E=5e6, revolutions=3, fill_time=0.4, settle_time=0.2, thermo_every=20000),
         packing=dict(N=300, W=0.02, E=5e6),
         diameter_factor=0.5,
+    ),
+    # seconds per job on one core: the real Slurm test's job list (tests/slurm, make test-slurm)
+    "smoke": dict(
+        drum=dict(
+            N=40,
+            L=0.02,
+            E=5e6,
+            revolutions=0.5,
+            fill_time=0.15,
+            settle_time=0.02,
+            settle_max_time=0.02,
+            checkpoint_every_s=0.1,
+            thermo_every=5000,
+        ),
+        packing=dict(N=40, W=0.01, E=5e6),
+        diameter_factor=0.25,
     ),
     "paper": dict(
         drum=dict(N=10000, L=0.05, E=1e9, revolutions=5), packing=dict(N=2000, W=0.04, E=1e9), diameter_factor=1.0
@@ -103,6 +120,10 @@ def main(argv=None) -> None:
     subs["slurm"].add_argument("--ntasks", type=int, help="MPI ranks per array task (default 32)")
     subs["slurm"].add_argument("--time", default="48:00:00")
     subs["slurm"].add_argument("-o", "--output", required=True)
+    subs["slurm"].add_argument("--only", nargs="+", metavar="NAME", help="an array of only these jobs (see list)")
+    subs["run"].add_argument(
+        "--no-aggregate", action="store_true", help="leave the tables to `aggregate` (array tasks, which run at once)"
+    )
     args = parser.parse_args(argv)
     jobs = jobs_for(args.scale)
     folder = RESULTS / args.scale
@@ -117,12 +138,12 @@ def main(argv=None) -> None:
             folder,
             lambda job: joblist.run_job(job, folder, args.np, analyse, tag="study"),
             "study",
-            after_all=(lambda: aggregate(args.scale)) if args.command == "run" else None,
+            after_all=(lambda: aggregate(args.scale)) if args.command == "run" and not args.no_aggregate else None,
         )
     elif args.command == "slurm":
         ntasks = args.ntasks or 32
         folder.mkdir(parents=True, exist_ok=True)  # Slurm writes no output into a missing folder
-        names = [job.name for job in jobs]
+        names = [job.name for job in joblist.selected_jobs(parser, jobs, args)]
         script = slurm.array_script(
             "mk/study.py",
             names,
@@ -130,10 +151,10 @@ def main(argv=None) -> None:
             args.time,
             str(folder),
             f"drum-study-{args.scale}",
-            run_options=f"--scale {args.scale}",
+            run_options=f"--scale {args.scale} --no-aggregate",
         )
         Path(args.output).write_text(script)
-        print(f"study: wrote {args.output} ({len(jobs)} array tasks)")
+        print(f"study: wrote {args.output} ({len(names)} array tasks)")
     else:
         aggregate(args.scale)
 

@@ -41,6 +41,20 @@ def test_the_paper_slurm_array_names_each_job(tmp_path, monkeypatch, capsys):
     jobs = study.jobs_for("paper")
     assert f"#SBATCH --array=0-{len(jobs) - 1}" in text and "#SBATCH --ntasks=32" in text
     assert f"  {jobs[0].name}\n" in text and f"  {jobs[-1].name}\n" in text
-    assert '.venv/bin/python mk/study.py run --scale paper --only "${jobs[$SLURM_ARRAY_TASK_ID]}"' in text
+    run = '.venv/bin/python mk/study.py run --scale paper --no-aggregate --only "${jobs[$SLURM_ARRAY_TASK_ID]}"'
+    assert run in text
     assert (tmp_path / "results" / "paper").is_dir(), "Slurm writes no output into a missing folder"
     assert f"({len(jobs)} array tasks)" in capsys.readouterr().out
+
+
+def test_a_slurm_array_of_named_jobs_holds_only_those(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(study, "RESULTS", tmp_path / "results")
+    names = [job.name for job in study.jobs_for("smoke")][:3]
+    script = tmp_path / "smoke.sbatch"
+    study.main(["slurm", "--scale", "smoke", "--ntasks", "2", "--only", *names, "-o", str(script)])
+    text = script.read_text()
+    assert "#SBATCH --array=0-2" in text and "#SBATCH --ntasks=2" in text
+    assert all(f"  {name}\n" in text for name in names)
+    assert "(3 array tasks)" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        study.main(["slurm", "--scale", "smoke", "--only", "no_such_job", "-o", str(script)])
