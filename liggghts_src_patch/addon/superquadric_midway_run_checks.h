@@ -1,11 +1,11 @@
 /* ----------------------------------------------------------------------
-   Run-level checks and the solver summary of `surface superquadric/midway`
+   Run-level checks (fix check/particles) and the solver summary of `surface superquadric/midway`
    for LIGGGHTS 3.8.0. GPL v2 or later, like LIGGGHTS.
 
-   requireFinite, requireFiniteAndInside: stop the run with error->one, on
-   the rank that owns the particle, naming the particle, the value and the
-   step, instead of letting a NaN spread or LIGGGHTS drop the particle
-   (silently with thermo_modify lost ignore).
+   requireFinite, requireFiniteAndInside (used by fix check/particles):
+   stop the run with error->one, on the rank that owns the particle, naming
+   the particle, the value and the step, instead of letting a NaN spread or
+   LIGGGHTS drop the particle (silently with thermo_modify lost ignore).
    printSolverSummary: one line per model (the pair style's, each wall
    fix's), the counters summed over all ranks with MPI_Allreduce.
 ------------------------------------------------------------------------- */
@@ -27,35 +27,41 @@
 
 namespace sqmidway {
 
-// Stops the run at the first local particle with a non-finite value in a or b (3 values each).
-inline void requireFinite(LAMMPS_NS::LAMMPS * lmp, const char * what, double ** a, double ** b)
+// Stops the run at the first local particle with a non-finite value in a or b (3 values each; an
+// array the atom style does not have is null and skipped). `who` starts the message.
+inline void requireFinite(LAMMPS_NS::LAMMPS * lmp, const char * who, const char * what, double ** a, double ** b,
+                          int bValues = 3)
 {
   LAMMPS_NS::Atom * const atom = lmp->atom;
-  for (int k = 0; k < atom->nlocal; ++k)
-    if (!(std::isfinite(a[k][0] + a[k][1] + a[k][2]) && std::isfinite(b[k][0] + b[k][1] + b[k][2]))) {
-      char msg[300];
-      snprintf(msg, sizeof msg, "surface superquadric/midway: particle %d has a non-finite %s at step " BIGINT_FORMAT
-               " (%g %g %g; %g %g %g)", (int)atom->tag[k], what, lmp->update->ntimestep, a[k][0], a[k][1], a[k][2],
-               b[k][0], b[k][1], b[k][2]);
+  if (!a) return;
+  for (int k = 0; k < atom->nlocal; ++k) {
+    double sum = a[k][0] + a[k][1] + a[k][2];
+    if (b) for (int v = 0; v < bValues; ++v) sum += b[k][v];
+    if (!std::isfinite(sum)) {
+      char msg[400];
+      snprintf(msg, sizeof msg, "%s: particle %d has a non-finite %s at step " BIGINT_FORMAT " (%g %g %g; %g %g %g%s)",
+               who, (int)atom->tag[k], what, lmp->update->ntimestep, a[k][0], a[k][1], a[k][2],
+               b ? b[k][0] : 0.0, b ? b[k][1] : 0.0, b ? b[k][2] : 0.0, b && bValues == 4 ? " ..." : "");
       lmp->error->one(FLERR, msg);
     }
+  }
 }
 
-// Every local particle has a finite position, velocity, angular velocity and quaternion, and lies inside
-// the box along its fixed (`f`) boundaries.
-inline void requireFiniteAndInside(LAMMPS_NS::LAMMPS * lmp)
+// Every local particle has a finite position, velocity, angular velocity and quaternion (those the atom
+// style has), and lies inside the box along its fixed (`f`) boundaries.
+inline void requireFiniteAndInside(LAMMPS_NS::LAMMPS * lmp, const char * who)
 {
   LAMMPS_NS::Atom * const atom = lmp->atom;
   LAMMPS_NS::Domain * const domain = lmp->domain;
-  requireFinite(lmp, "position or velocity", atom->x, atom->v);
-  requireFinite(lmp, "angular velocity or quaternion", atom->omega, atom->quaternion);
+  requireFinite(lmp, who, "position or velocity", atom->x, atom->v);
+  if (atom->omega) requireFinite(lmp, who, "angular velocity or quaternion", atom->omega, atom->quaternion, 4);
   for (int d = 0; d < 3; ++d) {
     if (domain->boundary[d][0] != 1 && domain->boundary[d][1] != 1) continue;  // periodic or shrink-wrapped
     for (int k = 0; k < atom->nlocal; ++k)
       if (atom->x[k][d] < domain->boxlo[d] || atom->x[k][d] > domain->boxhi[d]) {
         char msg[300];
-        snprintf(msg, sizeof msg, "surface superquadric/midway: particle %d left the simulation box at step "
-                 BIGINT_FORMAT " (%c = %g, box %g to %g)", (int)atom->tag[k], lmp->update->ntimestep, "xyz"[d],
+        snprintf(msg, sizeof msg, "%s: particle %d left the simulation box at step " BIGINT_FORMAT
+                 " (%c = %g, box %g to %g)", who, (int)atom->tag[k], lmp->update->ntimestep, "xyz"[d],
                  atom->x[k][d], domain->boxlo[d], domain->boxhi[d]);
         lmp->error->one(FLERR, msg);
       }

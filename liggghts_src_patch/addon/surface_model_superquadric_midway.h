@@ -52,9 +52,9 @@
    `shear`, and the barycentric interpolation of the node velocities for a
    moving mesh. Wall contacts store sqmidway_gradient too (force and torque
    on i per unit normal force, superquadric_midway_wall_gradient.h).
-   Each pass of the pair loop checks that every particle is finite and in
-   the box (superquadric_midway_run_checks.h); the solver summary at exit is
-   summed over all ranks.
+   Non-finite and escaped particles are stopped by fix check/particles
+   (every model's decks use it); the solver summary at exit is summed over
+   all ranks (superquadric_midway_run_checks.h).
 ------------------------------------------------------------------------- */
 
 #ifdef SURFACE_MODEL
@@ -82,7 +82,7 @@ SURFACE_MODEL(SURFACE_SUPERQUADRIC_MIDWAY,superquadric/midway,6)
 #include "superquadric_midway_mesh_patches.h"
 #include "superquadric_midway_model_inputs.h"
 #include "superquadric_midway_particle_cache.h"
-#include "superquadric_midway_run_checks.h"
+#include "superquadric_midway_run_checks.h"  // printSolverSummary
 #include "superquadric_midway_wall_gradient.h"
 #include "update.h"
 #include <cmath>
@@ -344,7 +344,6 @@ namespace ContactModels
       cache->reserve(atom->nmax);  // no reallocation in the pass: the prepared references stay valid
       cache->beginPass();
       inPass = true;
-      sqmidway::requireFiniteAndInside(lmp);
       if (separationCulling) {  // one sweep, so that a culled pair reads two doubles and no shape
         extents.resize(atom->nlocal + atom->nghost);
         for (int k = 0; k < atom->nlocal + atom->nghost; ++k)
@@ -363,7 +362,6 @@ namespace ContactModels
     void endPass(SurfacesIntersectData &, ForceData &, ForceData &)
     {
       inPass = false;
-      sqmidway::requireFinite(lmp, "force or torque", atom->f, atom->torque);
     }
     inline void tally_pp(double, int, int, int) {}
     inline void tally_pw(double, int, int, int) {}
