@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test test-slurm lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test test-slurm paraview-check lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -111,6 +111,16 @@ rebaseline: liggghts
 # an array of three smoke-scale jobs and a cancelled task resumed (tests/slurm, about 7 minutes).
 test-slurm: liggghts
 	SQDRUM_SLURM_TEST=1 $(PYTHON) -m pytest -q tests/slurm
+
+# The ParaView series opened by a real ParaView (Debian's pvpython under xvfb-run, about 450 MB of packages,
+# installed here rather than by make deps): tests/paraview, about a minute.
+paraview-check: liggghts
+	@for p in paraview python3-paraview xvfb xauth; do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then echo "paraview-check: installing$$missing"; \
+	  $(if $(filter 0,$(shell id -u)),,sudo) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(if $(filter 0,$(shell id -u)),,sudo) apt-get install -y -qq --no-install-recommends $$missing >/dev/null; fi
+	SQDRUM_PARAVIEW_TEST=1 $(PYTHON) -m pytest -q tests/paraview
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts
