@@ -112,15 +112,11 @@ rebaseline: liggghts
 test-slurm: liggghts
 	SQDRUM_SLURM_TEST=1 $(PYTHON) -m pytest -q tests/slurm
 
-# The ParaView series opened by a real ParaView (Debian's pvpython under xvfb-run, about 450 MB of packages,
-# installed here rather than by make deps): tests/paraview, about a minute.
+# The ParaView series opened by a real ParaView (Debian's pvpython under xvfb-run, tests/paraview, about a
+# minute plus the install): ParaView conflicts with the build's libvtk9-dev, so mk/paraview_check.sh
+# installs it for the check and puts libvtk9-dev back after it.
 paraview-check: liggghts
-	@for p in paraview python3-paraview xvfb xauth; do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; done; \
-	if [ -n "$$missing" ]; then echo "paraview-check: installing$$missing"; \
-	  $(if $(filter 0,$(shell id -u)),,sudo) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(if $(filter 0,$(shell id -u)),,sudo) apt-get install -y -qq --no-install-recommends $$missing >/dev/null; fi
-	SQDRUM_PARAVIEW_TEST=1 $(PYTHON) -m pytest -q tests/paraview
+	sh mk/paraview_check.sh $(PYTHON)
 
 # A stock superquadric collision on NP ranks: proves the build end to end.
 smoke: liggghts

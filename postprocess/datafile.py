@@ -45,6 +45,7 @@ class Bed:
     omega: np.ndarray | None = None
     angmom: np.ndarray | None = None  # world frame, as atom->angmom
     images: np.ndarray | None = None
+    atom_types: int | None = None  # the box's number of types (default: the largest type)
 
     def __len__(self) -> int:
         return len(self.positions)
@@ -100,6 +101,8 @@ def _checked(bed: Bed) -> dict[str, np.ndarray]:
             raise DataFileError(f"{name}: needs {n} integers >= 1")
     if len(np.unique(ids)) != n:
         raise DataFileError("ids: every particle needs its own id")
+    if bed.atom_types is not None and bed.atom_types < types.max():
+        raise DataFileError(f"atom_types: {bed.atom_types} is fewer than the largest type, {types.max()}")
     out.update(id=ids, type=types, shape=shapes, blockiness=blockiness, density=density)
     # normalised as read_data does (patch 0009): a quaternion already unit to round-off keeps its bits
     unit = np.abs(np.sum(quaternions**2, axis=1) - 1.0) <= 1e-15
@@ -140,7 +143,7 @@ def write_bed(path: str | Path, bed: Bed) -> Path:
         "LIGGGHTS data file of a superquadric bed (postprocess.datafile)",
         "",
         f"{len(bed)} atoms",
-        f"{int(columns['type'].max())} atom types",
+        f"{bed.atom_types or int(columns['type'].max())} atom types",
         "",
         *(f"{lo:.16e} {hi:.16e} {axis}lo {axis}hi" for (lo, hi), axis in zip(box, "xyz", strict=True)),
         "",
@@ -209,9 +212,11 @@ def read_bed(path: str | Path) -> Bed:
     """Reads a data file of a superquadric bed (as ``write_data`` or :func:`write_bed` writes it)."""
     path = Path(path)
     header, sections = _sections(path.read_text(), str(path))
-    box = np.zeros((3, 2))
+    box, atom_types = np.zeros((3, 2)), None
     for line in header:
         words = line.split()
+        if words[1:3] == ["atom", "types"]:
+            atom_types = int(words[0])
         for k, axis in enumerate("xyz"):
             if words[2:4] == [f"{axis}lo", f"{axis}hi"]:
                 box[k] = [float(words[0]), float(words[1])]
@@ -228,6 +233,7 @@ def read_bed(path: str | Path) -> Bed:
         types=atoms["type"].to_numpy(),
         ids=atoms["id"].to_numpy(),
         images=atoms[list(IMAGE_COLUMNS)].to_numpy() if "ix" in atoms else None,
+        atom_types=atom_types,
     )
     if "Velocities" in sections:
         motion = _table(sections["Velocities"], VELOCITY_COLUMNS, "Velocities", str(path))

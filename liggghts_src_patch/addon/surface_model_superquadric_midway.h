@@ -107,8 +107,9 @@ namespace ContactModels
     int reff_offset;
     int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
     int gradient_offset;  // flag (0: none), then force on i and torques on i, j per unit Hertz force
-    int certificate_offset;  // a SeparationCertificate of an apart pair (superquadric_midway_culling.h)
-    int history_end;    // history values [certificate_offset + CERTIFICATE_VALUES, history_end) belong to the other models
+    int certificate_offset;  // pairs: a SeparationCertificate of an apart pair (superquadric_midway_culling.h)
+    int others_offset;  // history values [others_offset, history_end) belong to the other models
+    int history_end;
     bool wallModel;     // the model of a fix wall/gran (else of pair gran)
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;
@@ -182,9 +183,13 @@ namespace ContactModels
                                 "sqmidway_tiz", "sqmidway_tjx", "sqmidway_tjy", "sqmidway_tjz"})
         hsetup->add_history_value(name, "0");
       cmb->add_history_offset("sqmidway_gradient", gradient_offset);
-      certificate_offset = hsetup->add_history_value("sqmidway_cull_margin", "0");
-      for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
-        hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
+      certificate_offset = -1;  // walls keep no certificate
+      if (!wallModel) {
+        certificate_offset = hsetup->add_history_value("sqmidway_cull_margin", "0");
+        for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
+          hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
+      }
+      others_offset = wallModel ? gradient_offset + GRADIENT_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
       cmb->add_history_offset("primitive_wall_resolver", warm_offset);  // a capability flag for fix wall/gran
     }
 
@@ -389,7 +394,7 @@ namespace ContactModels
     void separated(SurfacesIntersectData & sidata)
     {
       if (sidata.contact_history)
-        for (int k = certificate_offset + sqmidway::CERTIFICATE_VALUES; k < history_end; ++k) sidata.contact_history[k] = 0.0;
+        for (int k = others_offset; k < history_end; ++k) sidata.contact_history[k] = 0.0;
       if (sidata.contact_flags) *sidata.contact_flags = 0;
     }
 
@@ -441,7 +446,7 @@ namespace ContactModels
       if (double * const hist = sidata.contact_history) {
         hist[gradient_offset] = 0.0;
         hist[reff_offset] = sidata.radi;
-        for (int k = certificate_offset + sqmidway::CERTIFICATE_VALUES; k < history_end; ++k) hist[k] = 0.0;
+        for (int k = others_offset; k < history_end; ++k) hist[k] = 0.0;
       }
     }
 

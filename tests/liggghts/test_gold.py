@@ -1,10 +1,14 @@
 """Gold self-tests (tests/gold/scenes.py): each short scene, run by this build, gives its checked-in
 trajectories and forces within the tolerance stated per quantity. `make rebaseline` rewrites them."""
 
+import subprocess
+from pathlib import Path
+
 import pandas as pd
 import pytest
 
 from gold import scenes
+from postprocess.readers import read_frames
 
 
 @pytest.mark.parametrize("name", sorted(scenes.SCENES))
@@ -30,3 +34,30 @@ def test_two_ranks_give_the_same_digits_as_one(name, tmp_path):
     gold = pd.read_csv(scenes.gold_path(name))
     exact = {quantity: (0.0, 0.0) for quantity in scenes.TOLERANCES}
     assert scenes.differences(scenes.run_scene(name, tmp_path, np_ranks=2), gold, exact) == []
+
+
+def test_the_drum_rotated_from_one_bed_gives_the_same_digits_on_one_two_and_four_ranks(tmp_path):
+    # one settled bed (np 1), then its rotation on 1, 2 and 4 ranks (4 oversubscribed on a 2-core machine):
+    # the dumps agree to their last digit
+    deck, variables, _, _ = scenes.SCENES["drum_40_particles"]
+    base = {**variables, "bed": tmp_path / "bed"}
+    (tmp_path / "bed").mkdir()
+
+    def run(np_ranks: int, **more) -> Path:
+        out = tmp_path / f"np{np_ranks}"
+        command = ["mpirun", "--oversubscribe", "-np", str(np_ranks), str(scenes.LIGGGHTS), "-in", str(deck)]
+        for key, value in {**base, "out": out, **more}.items():
+            command += ["-var", key, str(value)]
+        proc = subprocess.run(command, cwd=tmp_path, env=scenes.mpi_env(), capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stdout[-2000:]
+        return out
+
+    run(1, stop_after="settle")
+    frames = {}
+    for np_ranks in (1, 2, 4):
+        out = run(np_ranks, start="rotate")
+        dumps = sorted(out.glob("dump.*.txt"))
+        assert len(dumps) >= 3
+        frames[np_ranks] = read_frames(dumps)[-1].atoms.sort_values("id").reset_index(drop=True)
+    for np_ranks in (2, 4):
+        pd.testing.assert_frame_equal(frames[np_ranks], frames[1], check_exact=True)

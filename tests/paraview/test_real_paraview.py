@@ -42,6 +42,8 @@ def paraview(pvd: Path, folder: Path) -> dict:
     command += ["--png", str(folder / "frame.png"), "--state", str(folder / "scene.pvsm")]
     command += ["--times", str(folder / "times.json")]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if done.returncode in (134, 139):  # pvpython aborted at start-up once in three tries: one retry
+        done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     return dict(
         stdout=done.stdout,

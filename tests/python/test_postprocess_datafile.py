@@ -39,6 +39,7 @@ def test_a_written_bed_reads_back_to_the_last_bit(tmp_path):
     np.testing.assert_array_equal(back.images, [[0, 1, -1], [0, 0, 0]])
     text = (tmp_path / "bed.data").read_text()
     assert "2 atoms\n2 atom types\n" in text
+    assert read_bed(write_bed(tmp_path / "three.data", two_particles(atom_types=3))).atom_types == 3
     assert "\nAtoms\n\n1 2 1.1500000000000000e+03 " in text
 
 
@@ -77,6 +78,7 @@ def test_the_write_data_file_of_liggghts_is_read(tmp_path):
         (dict(density=np.array([1150.0, -1.0])), r"density: particle 1 has a density <= 0"),
         (dict(shapes=np.ones((3, 3))), r"shapes: shape \(3, 3\), expected \(2, 3\)"),
         (dict(ids=np.array([4, 4])), r"ids: every particle needs its own id"),
+        (dict(types=np.array([1, 3]), atom_types=2), r"atom_types: 2 is fewer than the largest type, 3"),
         (dict(omega=np.ones((2, 3))), r"angmom: particle 0 has an omega but no angular momentum"),
         (dict(box=np.array([[0.01, -0.01], [-0.01, 0.01], [0.0, 0.02]])), r"box: each axis needs lo < hi"),
     ],
