@@ -2,7 +2,8 @@
 
     python -m mk.repro list                       the jobs in run order
     python -m mk.repro plan [-o plan.csv]         with estimated CPU hours and the running total
-    python -m mk.repro run --np 2 [--until TIME]  runs what is not finished, in order (niced by the caller)
+    python -m mk.repro run --np 2 [--until TIME] [--build NAME]
+                                                  runs what is not finished, in order (niced by the caller)
     python -m mk.repro run-one --index K --np 1   one job, by its index in `list`
     python -m mk.repro slurm -o repro.sbatch      the list as a Slurm array
     python -m mk.repro cost-probe --np 2          each planned shape's cost on one short rotation
@@ -54,6 +55,7 @@ def main(argv=None) -> None:
     subs["plan"].add_argument("-o", "--output", help="also write the table as CSV here")
     subs["cost-probe"].add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     subs["run"].add_argument("--until", help="start only jobs estimated to finish before this time (ISO or HH:MM)")
+    subs["run"].add_argument("--build", help="run the frozen binary of this build name (results/repro/bin/liggghts-NAME)")
     subs["slurm"].add_argument("--ntasks", type=int, default=1, help="MPI ranks per array task (default 1)")
     subs["slurm"].add_argument("--time", default="48:00:00")
     subs["slurm"].add_argument("-o", "--output", required=True)
@@ -76,7 +78,7 @@ def main(argv=None) -> None:
         if args.output:
             table.to_csv(args.output, index=False, float_format="%.6g")
     elif args.command in ("run", "run-one"):
-        binary, build = repro_jobs.frozen_binary(RESULTS)
+        binary, build = repro_jobs.frozen_binary(RESULTS, getattr(args, "build", None))
         print(f"repro: running {binary} (build {build})", flush=True)
         until = deadline(getattr(args, "until", None))
         costs = repro_plan.measured_costs(repro_plan.kept_table(KEPT))

@@ -190,9 +190,16 @@ def build_commit() -> str:
     return last.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
 
 
-def frozen_binary(folder: Path) -> tuple[Path, str]:
+def frozen_binary(folder: Path, build: str | None = None) -> tuple[Path, str]:
     """A copy of build/liggghts that this job list runs (so that rebuilding the engine leaves the jobs in
-    flight alone), named by the commit it was built from, and that commit."""
+    flight alone), named by the commit it was built from, and that commit. With `build`, the copy of that
+    name, which must exist (jobs started on an earlier engine go on with it after later commits)."""
+    if build is not None:
+        binary = folder / "bin" / f"liggghts-{build}"
+        if not binary.exists():
+            have = sorted(path.name.removeprefix("liggghts-") for path in (folder / "bin").glob("liggghts-*"))
+            raise SystemExit(f"repro: no frozen binary of build {build} in {folder / 'bin'} (there are: {have})")
+        return binary, build
     commit = build_commit()
     binary = folder / "bin" / f"liggghts-{commit}"
     if not binary.exists():

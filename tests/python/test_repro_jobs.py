@@ -210,3 +210,12 @@ def test_the_planned_power_is_the_power_of_simulated_runs():
         hits += linear_contrast(samples, [w for _, w in claim.terms]).p_greater() < alpha
     assert hits / 3000 == pytest.approx(repro_plan.claim_power(claim, scatter, seeds, alpha), abs=0.03)
     assert verdicts.ALPHA == alpha
+
+
+def test_a_named_frozen_binary_is_used_as_it_is_and_a_missing_one_is_refused_by_name(tmp_path):
+    (tmp_path / "bin").mkdir()
+    kept = tmp_path / "bin" / "liggghts-abc123"
+    kept.write_text("engine")
+    assert repro_jobs.frozen_binary(tmp_path, "abc123") == (kept, "abc123")
+    with pytest.raises(SystemExit, match=r"no frozen binary of build def456 .* \['abc123'\]"):
+        repro_jobs.frozen_binary(tmp_path, "def456")
