@@ -145,6 +145,40 @@ namespace detail {
 // u = 0 or v = 0, where the Hessian itself has |u|^(p-2)/N terms) and du/u = |u/N|^(p-2)/N, which
 // a nested norm needs where its inner argument is zero. At u = v = 0 the direction is undefined;
 // (1, 0) is used, which makes the nested ellipsoid Hessian exact on its axis.
+// x^p and x^(1/p) for x >= 0: by multiplication and square roots where p is a whole number from 2 to
+// 10 (blockiness 4, 6 and 8 are the usual ones), else std::pow. They agree with std::pow to a few ulp
+// (tests/cpp/test_fast_paths.cpp) at a fraction of its cost.
+inline int wholeExponent(double p) {
+  const int whole = static_cast<int>(p);
+  return whole == p && whole >= 2 && whole <= 10 ? whole : 0;
+}
+inline double power(double x, double p) {
+  const int whole = wholeExponent(p);
+  if (!whole) return std::pow(x, p);
+  const double x2 = x * x, x4 = x2 * x2;
+  switch (whole) {
+    case 2: return x2;
+    case 3: return x2 * x;
+    case 4: return x4;
+    case 5: return x4 * x;
+    case 6: return x4 * x2;
+    case 7: return x4 * x2 * x;
+    case 8: return x4 * x4;
+    case 9: return x4 * x4 * x;
+    default: return x4 * x4 * x2;
+  }
+}
+inline double root(double x, double p) {
+  switch (wholeExponent(p)) {
+    case 2: return std::sqrt(x);
+    case 3: return std::cbrt(x);
+    case 4: return std::sqrt(std::sqrt(x));
+    case 6: return std::cbrt(std::sqrt(x));
+    case 8: return std::sqrt(std::sqrt(std::sqrt(x)));
+    default: return std::pow(x, 1.0 / p);
+  }
+}
+
 struct PNorm2 {
   double value = 0.0, du = 0.0, dv = 0.0;
   double scaledHuu = 0.0, scaledHuv = 0.0, scaledHvv = 0.0;
@@ -155,11 +189,11 @@ inline PNorm2 pNorm2(double u, double v, double p, bool withHessian) {
   const double au = std::fabs(u), av = std::fabs(v);
   const double m = std::max(au, av);
   double ru = 1.0, rv = 0.0;          // |u|/N, |v|/N
-  double shareU = 1.0, shareV = 0.0;  // (|u|/N)^p, (|v|/N)^p, summing to 1: two powers per call in all
+  double shareU = 1.0, shareV = 0.0;  // (|u|/N)^p, (|v|/N)^p, summing to 1: two powers per call in all (multiplications for whole p)
   if (m > 0.0) {
     const bool uLarger = au >= av;
-    const double ratio = std::pow((uLarger ? av : au) / m, p), sum = 1.0 + ratio;
-    r.value = m * std::pow(sum, 1.0 / p);
+    const double ratio = power((uLarger ? av : au) / m, p), sum = 1.0 + ratio;
+    r.value = m * root(sum, p);
     ru = au / r.value;
     rv = av / r.value;
     shareU = (uLarger ? 1.0 : ratio) / sum;

@@ -169,12 +169,14 @@ Pair makePair(Rng& rng, int id, double sigma, double n, double overlapFraction, 
 
 // Issue B item 1: sigma 0.25-4 (log-uniform), n 2-8 (a fifth exactly 2: ellipsoids), overlaps 0.01-10 %
 // of the smallest semi-axis (log-uniform), one DEM step of 0.01 rad and 1e-3 L before the warm start.
-std::vector<Pair> paretoPairs(int count, unsigned long seed) {
+// wholeBlockiness: the blocky pairs get whole n of 3-8 (as decks use) instead of any n in 2-8.
+std::vector<Pair> paretoPairs(int count, unsigned long seed, bool wholeBlockiness) {
   Rng rng(seed);
   std::vector<Pair> pairs;
   for (int id = 0; id < count; ++id) {
     const double sigma = logUniform(rng, 0.25, 4.0);
-    const double n = uniform(rng, 0.0, 1.0) < 0.2 ? 2.0 : uniform(rng, 2.0, 8.0);
+    const double blocky = wholeBlockiness ? std::floor(uniform(rng, 3.0, 9.0)) : uniform(rng, 2.0, 8.0);
+    const double n = uniform(rng, 0.0, 1.0) < 0.2 ? 2.0 : blocky;
     const double overlap = logUniform(rng, 1e-4, 0.1);
     pairs.push_back(makePair(rng, id, sigma, n, overlap, 0.01, 1e-3));
   }
@@ -441,7 +443,7 @@ void run(const std::vector<Pair>& pairs, const std::vector<Setting>& settings, i
 
 [[noreturn]] void usage() {
   std::fprintf(stderr,
-               "usage: contact_bench pareto [--pairs N] [--reps R] [--seed S] OUTDIR\n"
+               "usage: contact_bench pareto [--pairs N] [--reps R] [--seed S] [--whole-blockiness] OUTDIR\n"
                "       contact_bench stability [--repeats K] [--seed S] OUTDIR\n");
   std::exit(2);
 }
@@ -454,6 +456,7 @@ int main(int argc, char** argv) {
   int pairCount = 2000, reps = 0, repeats = 1;  // reps 0: the mode's default
   unsigned long seed = 20261214;
   std::string outdir;
+  bool wholeBlockiness = false;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     auto value = [&] { if (k + 1 >= argc) usage(); return std::atol(argv[++k]); };
@@ -461,12 +464,13 @@ int main(int argc, char** argv) {
     else if (arg == "--reps") reps = static_cast<int>(value());
     else if (arg == "--repeats") repeats = static_cast<int>(value());
     else if (arg == "--seed") seed = static_cast<unsigned long>(value());
+    else if (arg == "--whole-blockiness") wholeBlockiness = true;
     else if (arg.rfind("--", 0) == 0 || !outdir.empty()) usage();
     else outdir = arg;
   }
   if (outdir.empty() || reps < 0) usage();
   if (mode == "pareto")
-    run(paretoPairs(pairCount, seed), paretoSettings(), reps ? reps : 5, outdir);
+    run(paretoPairs(pairCount, seed, wholeBlockiness), paretoSettings(), reps ? reps : 5, outdir);
   else if (mode == "stability")
     run(stabilityPairs(repeats, seed), {kAddonDefault, kStockDefault}, reps ? reps : 1, outdir);  // timing is not its point
   else

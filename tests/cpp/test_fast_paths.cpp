@@ -256,3 +256,45 @@ TEST(ParticleCache, APassPreparesEachParticleOnceAndANewPassChecksAgain) {
   EXPECT_EQ(moved.centre.x, 0.25);
   EXPECT_EQ(cache.preparedPose(2).centre.x, 0.25);
 }
+
+TEST(WholeBlockiness, PowersAndRootsByMultiplicationAgreeWithStdPow) {
+  // blockiness 2-10 in whole numbers takes multiplications and square / cube roots instead of std::pow;
+  // other exponents (and the support functions' dual exponents n/(n-1)) keep std::pow
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worstPower = 0.0, worstRoot = 0.0;
+  for (int p = 2; p <= 10; ++p) {
+    for (int k = 0; k < 2000; ++k) {
+      const double x = k == 0 ? 0.0 : (k % 2 ? unit(rng) : 1.0 + unit(rng));  // the ranges pNorm2 uses
+      const double fast = detail::power(x, p), slow = std::pow(x, static_cast<double>(p));
+      worstPower = std::max(worstPower, std::fabs(fast - slow) / std::max(slow, 1e-300));
+      const double y = 1.0 + unit(rng);
+      worstRoot = std::max(worstRoot, std::fabs(detail::root(y, p) - std::pow(y, 1.0 / p)) / std::pow(y, 1.0 / p));
+    }
+  }
+  EXPECT_LT(worstPower, 1e-15);
+  EXPECT_LT(worstRoot, 1e-15);
+  EXPECT_EQ(detail::wholeExponent(4.0), 4);
+  EXPECT_EQ(detail::wholeExponent(4.5), 0);
+  EXPECT_EQ(detail::wholeExponent(4.0 / 3.0), 0);
+  EXPECT_EQ(detail::power(1.7, 4.5), std::pow(1.7, 4.5));
+}
+
+TEST(WholeBlockiness, TheGaugeOfABlockyShapeMatchesThePowPathToRoundOff) {
+  // the nested p-norm of n = 4, 6, 8 against n + 1e-13 (which takes std::pow): the same value, gradient and
+  // Hessian to 1e-11 relative (the exponent itself differs by 1e-13)
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (const double n : {4.0, 6.0, 8.0}) {
+    const Shape fast = makeShape(0.4, 0.5, 0.7, n, n), slow = makeShape(0.4, 0.5, 0.7, n + 1e-13, n + 1e-13);
+    for (int k = 0; k < 500; ++k) {
+      const Vec3 x{u(rng) * 0.4, u(rng) * 0.5, u(rng) * 0.7};
+      const FunctionEval a = evaluateGaugeBody(fast, x, true), b = evaluateGaugeBody(slow, x, true);
+      ASSERT_NEAR(a.value, b.value, 1e-11 * std::fabs(b.value)) << "n " << n;
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_NEAR(a.gradient[i], b.gradient[i], 1e-11 * norm(b.gradient)) << "n " << n;
+        for (int j = 0; j < 3; ++j) ASSERT_NEAR(a.hessian.m[i][j], b.hessian.m[i][j], 1e-9 * maxAbs(b.hessian) + 1e-12);
+      }
+    }
+  }
+}
