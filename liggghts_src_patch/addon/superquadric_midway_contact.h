@@ -13,6 +13,7 @@
 
 namespace sqmidway {
 
+// The one place of the solver's defaults (the surface model's keyword defaults are these).
 struct SolverSettings {
   double residualTolerance = 1e-10;   // on |grad G_i + mu^2 grad G_j| / |grad G_i| and on |G_i - G_j|
   double roundingFloorResidual = 1e-9;  // accepted when Newton's step has shrunk to round-off

@@ -159,7 +159,7 @@ namespace ContactModels
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
         SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL),
         warned_failure(false), inPass(false), cache(&own_cache), warned_degenerate(false),
-        curvatureCapFactor(10.0), energyConsistent(true), separationCulling(true)
+        curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true), separationCulling(true)
     {
       if (!atom->superquadric_flag)
         error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
@@ -201,7 +201,7 @@ namespace ContactModels
                                                          {"energyConsistent", SqmidwayInputs::ON_OFF},
                                                          {"separationCulling", SqmidwayInputs::ON_OFF}};
       SqmidwayInputs::checkKeywordValues(input, error, "surface superquadric/midway", keywords);
-      settings.registerDoubleSetting("curvatureCapFactor", curvatureCapFactor, 10.0);
+      settings.registerDoubleSetting("curvatureCapFactor", curvatureCapFactor, sqmidway::SolverSettings{}.curvatureCapFactor);
       settings.registerOnOff("energyConsistent", energyConsistent, true);
       settings.registerOnOff("separationCulling", separationCulling, true);
     }
