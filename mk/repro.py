@@ -55,7 +55,7 @@ def main(argv=None) -> None:
     subs["plan"].add_argument("-o", "--output", help="also write the table as CSV here")
     subs["cost-probe"].add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     subs["run"].add_argument("--until", help="start only jobs estimated to finish before this time (ISO or HH:MM)")
-    subs["run"].add_argument("--build", help="run the frozen binary of this build name (results/repro/bin/liggghts-NAME)")
+    subs["run"].add_argument("--build", help="run the frozen binary of this build (results/repro/bin/liggghts-NAME)")
     subs["slurm"].add_argument("--ntasks", type=int, default=1, help="MPI ranks per array task (default 1)")
     subs["slurm"].add_argument("--time", default="48:00:00")
     subs["slurm"].add_argument("-o", "--output", required=True)
