@@ -90,7 +90,8 @@ def test_study_writes_slurm_array(tmp_path):
     assert proc.returncode == 0, proc.stderr
     text = script.read_text()
     assert "#SBATCH --array=0-32" in text and "#SBATCH --ntasks=64" in text
-    assert 'mk/study.py run --scale paper --only "${jobs[$SLURM_ARRAY_TASK_ID]}" --np "$SLURM_NTASKS"' in text
+    run = 'mk/study.py run --scale paper --no-aggregate --only "${jobs[$SLURM_ARRAY_TASK_ID]}" --np "$SLURM_NTASKS"'
+    assert run in text
 
 
 def test_study_rejects_unknown_job():
