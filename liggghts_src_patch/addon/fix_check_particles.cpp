@@ -54,7 +54,7 @@ void FixCheckParticles::checkMotion()
 
 void FixCheckParticles::checkForces()
 {
-  sqmidway::requireFinite(lmp, WHO, "force or torque", atom->f, atom->torque);
+  sqmidway::requireFinite(lmp, WHO, "force or torque", atom->f, 3, atom->torque, 3);
 }
 
 void FixCheckParticles::setup(int)

@@ -27,23 +27,24 @@
 
 namespace sqmidway {
 
-// Stops the run at the first local particle with a non-finite value in a or b (3 values each; an
-// array the atom style does not have is null and skipped). `who` starts the message.
-inline void requireFinite(LAMMPS_NS::LAMMPS * lmp, const char * who, const char * what, double ** a, double ** b,
-                          int bValues = 3)
+// Stops the run at the first local particle with a non-finite value in a (aValues per particle) or b
+// (bValues; an array the atom style does not have is null and skipped). `who` starts the message.
+inline void requireFinite(LAMMPS_NS::LAMMPS * lmp, const char * who, const char * what, double ** a, int aValues,
+                          double ** b, int bValues)
 {
   LAMMPS_NS::Atom * const atom = lmp->atom;
-  if (!a) return;
   for (int k = 0; k < atom->nlocal; ++k) {
-    double sum = a[k][0] + a[k][1] + a[k][2];
-    if (b) for (int v = 0; v < bValues; ++v) sum += b[k][v];
-    if (!std::isfinite(sum)) {
-      char msg[400];
-      snprintf(msg, sizeof msg, "%s: particle %d has a non-finite %s at step " BIGINT_FORMAT " (%g %g %g; %g %g %g%s)",
-               who, (int)atom->tag[k], what, lmp->update->ntimestep, a[k][0], a[k][1], a[k][2],
-               b ? b[k][0] : 0.0, b ? b[k][1] : 0.0, b ? b[k][2] : 0.0, b && bValues == 4 ? " ..." : "");
-      lmp->error->one(FLERR, msg);
-    }
+    double sum = 0.0;
+    for (int v = 0; a && v < aValues; ++v) sum += a[k][v];
+    for (int v = 0; b && v < bValues; ++v) sum += b[k][v];
+    if (std::isfinite(sum)) continue;
+    char msg[400];
+    int used = snprintf(msg, sizeof msg, "%s: particle %d has a non-finite %s at step " BIGINT_FORMAT " (", who,
+                        (int)atom->tag[k], what, lmp->update->ntimestep);
+    for (int v = 0; a && v < aValues && used < 380; ++v) used += snprintf(msg + used, sizeof msg - used, v ? " %g" : "%g", a[k][v]);
+    for (int v = 0; b && v < bValues && used < 380; ++v) used += snprintf(msg + used, sizeof msg - used, v ? " %g" : "; %g", b[k][v]);
+    snprintf(msg + used, sizeof msg - used, ")");
+    lmp->error->one(FLERR, msg);
   }
 }
 
@@ -53,8 +54,8 @@ inline void requireFiniteAndInside(LAMMPS_NS::LAMMPS * lmp, const char * who)
 {
   LAMMPS_NS::Atom * const atom = lmp->atom;
   LAMMPS_NS::Domain * const domain = lmp->domain;
-  requireFinite(lmp, who, "position or velocity", atom->x, atom->v);
-  if (atom->omega) requireFinite(lmp, who, "angular velocity or quaternion", atom->omega, atom->quaternion, 4);
+  requireFinite(lmp, who, "position or velocity", atom->x, 3, atom->v, 3);
+  requireFinite(lmp, who, "angular velocity or quaternion", atom->omega, 3, atom->quaternion, 4);
   for (int d = 0; d < 3; ++d) {
     if (domain->boundary[d][0] != 1 && domain->boundary[d][1] != 1) continue;  // periodic or shrink-wrapped
     for (int k = 0; k < atom->nlocal; ++k)

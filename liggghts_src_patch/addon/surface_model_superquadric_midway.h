@@ -263,10 +263,7 @@ namespace ContactModels
           if (!sqmidway::isUsable(warm)) hist[warm_offset + WARM_MU] = 0.0;
           for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
           hist[warm_offset + WARM_AXIS] = verdict + 1;
-          if (separationCulling)
-            sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
-                                                                  atom->quaternion[b], verdict, warmStart),
-                                       &hist[certificate_offset]);
+          certify(hist, a, shapeA, poseA, b, shapeB, poseB, verdict, warmStart);
         }
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
         return false;
@@ -295,11 +292,9 @@ namespace ContactModels
           hist[warm_offset + WARM_DMU] = c.midway.muChange;
         }
         hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
-        hist[certificate_offset] = 0.0;
-        if (separationCulling && !spheres && c.status == sqmidway::ContactStatus::NO_CONTACT && usable)  // spheres: closed form is cheaper
-          sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
-                                                                atom->quaternion[b], -1, &c.midway),
-                                     &hist[certificate_offset]);
+        hist[certificate_offset] = 0.0;  // no certificate unless found apart (spheres: the closed form is cheaper)
+        if (!spheres && c.status == sqmidway::ContactStatus::NO_CONTACT && usable)
+          certify(hist, a, shapeA, poseA, b, shapeB, poseB, -1, &c.midway);
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
@@ -372,6 +367,18 @@ namespace ContactModels
     inline void tally_pw(double, int, int, int) {}
 
   private:
+    // Stores the certificate of a pair (a, b, canonical order) found apart: by the pre-screens (their box
+    // axis, or -1, and the warm start) or by a solve (-1 and its midway point).
+    void certify(double * hist, int a, const sqmidway::Shape & shapeA, const sqmidway::Pose & poseA, int b,
+                 const sqmidway::Shape & shapeB, const sqmidway::Pose & poseB, int boxAxis,
+                 const sqmidway::MidwayPoint * midway)
+    {
+      if (!separationCulling) return;
+      sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
+                                                            atom->quaternion[b], boxAxis, midway),
+                                 &hist[certificate_offset]);
+    }
+
     // The pair (a, b) in canonical order is still apart by its certificate (history values `certificate`),
     // judged from the centres, quaternions and shapes alone, before any pose is built.
     bool stillApart(int a, int b, const double * certificate)
