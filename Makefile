@@ -18,7 +18,7 @@ endif
 
 PATCH_FILES := $(shell find liggghts_src_patch -type f)
 
-.PHONY: all deps liggghts demo study repro rebaseline ablation ablation-cost test test-slurm paraview-check lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
+.PHONY: all deps liggghts liggghts-stock stock-reference demo study repro rebaseline ablation ablation-cost test test-slurm paraview-check lint test-cpp smoke bench-build bench-contact bench-stability bench-timestep clean distclean
 all: deps liggghts demo
 
 deps: $(VENV)/.requirements.installed
@@ -36,6 +36,19 @@ $(BUILD)/.patched: $(BUILD)/.fetched $(PATCH_FILES)
 liggghts: deps $(BUILD)/.patched
 	@$(MAKE) --no-print-directory -j$(JOBS) -f mk/liggghts.mk \
 	  SRC_DIR=$(LIGGGHTS_ROOT)/src OBJ_DIR=$(BUILD)/obj EXE=$(BUILD)/liggghts
+
+# A stock build in build/stock/ (LIGGGHTS 3.8.0 with only the toolchain patches 0001 and 0002, no add-on),
+# and the thermo tables of LIGGGHTS's own example decks on it, which tests/liggghts/test_stock_examples.py
+# compares with this build's (tests/stock_examples/examples.py).
+STOCK_ROOT := $(BUILD)/stock/LIGGGHTS-PUBLIC-3.8.0
+liggghts-stock: deps
+	sh mk/fetch_liggghts.sh $(BUILD) $(BUILD)/stock
+	sh liggghts_src_patch/apply.sh --toolchain-only $(STOCK_ROOT)
+	@$(MAKE) --no-print-directory -j$(JOBS) -f mk/liggghts.mk \
+	  SRC_DIR=$(STOCK_ROOT)/src OBJ_DIR=$(BUILD)/stock/obj EXE=$(BUILD)/stock/liggghts
+
+stock-reference: liggghts liggghts-stock
+	$(PYTHON) tests/stock_examples/examples.py reference $(BUILD)/stock/liggghts
 
 # Lint and format check first (ruff, settings in pyproject.toml); C++ kernel tests (GoogleTest) build
 # against the add-on headers only, not LIGGGHTS.

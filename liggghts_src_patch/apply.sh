@@ -1,6 +1,8 @@
 #!/bin/sh
 # Apply liggghts_src_patch/ to an unpacked LIGGGHTS-PUBLIC-3.8.0 tree, idempotently.
 #   apply.sh LIGGGHTS_ROOT
+#   apply.sh --toolchain-only LIGGGHTS_ROOT   a stock build: only the patches without which stock does
+#                                             not compile (TOOLCHAIN_PATCHES), no add-on
 # - patches/*.patch: applied once; a patch that is already in place is skipped,
 #   a patch that neither applies nor is in place stops with an error naming it;
 # - addon/*: our add-on styles, copied into src/ only when their content changed,
@@ -9,13 +11,19 @@
 # - then the style headers are regenerated (Make.sh only rewrites changed ones).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
-root=${1:?usage: apply.sh LIGGGHTS_ROOT}
+TOOLCHAIN_PATCHES="0001-utils-int_to_string-gcc12.patch 0002-finish-pointer-compare.patch"
+toolchain_only=no
+if [ "${1:-}" = "--toolchain-only" ]; then toolchain_only=yes; shift; fi
+root=${1:?usage: apply.sh [--toolchain-only] LIGGGHTS_ROOT}
 src="$root/src"
 [ -f "$src/lammps.cpp" ] || { echo "apply.sh: $src is not a LIGGGHTS source tree" >&2; exit 1; }
 
 for p in "$here"/patches/*.patch; do
   [ -e "$p" ] || continue
   name=$(basename "$p")
+  if [ "$toolchain_only" = yes ]; then
+    case " $TOOLCHAIN_PATCHES " in *" $name "*) ;; *) continue ;; esac
+  fi
   if patch -d "$root" -p1 -R --dry-run --force -s < "$p" >/dev/null 2>&1; then
     echo "  patch $name: already applied"
   elif patch -d "$root" -p1 --dry-run --force -s < "$p" >/dev/null 2>&1; then
@@ -31,20 +39,23 @@ done
 install_if_changed() {  # $1 source file, $2 destination file
   if ! cmp -s "$1" "$2"; then cp "$1" "$2"; echo "  updated $(basename "$2")"; fi
 }
-if [ -d "$here/addon" ]; then
+if [ "$toolchain_only" = no ]; then
   for f in "$here"/addon/*; do
     [ -f "$f" ] && install_if_changed "$f" "$src/$(basename "$f")"
   done
+  install_if_changed "$here/style_contact_model_user.whitelist" "$src/style_contact_model_user.whitelist"
+  build_name="superquadric drum build"
+else
+  build_name="stock build"
 fi
-install_if_changed "$here/style_contact_model_user.whitelist" "$src/style_contact_model_user.whitelist"
 
 # Make.sh stamps the build date into version_liggghts.h; keep a fixed text so
 # that a no-op rebuild compiles nothing.
 cd "$src"
 sh Make.sh style >/dev/null
 sh Make.sh models >/dev/null
-printf '#define LIGGGHTS_VERSION "%s %s, superquadric drum build"\n' \
-  "$(cat version_liggghts_branch.txt)" "$(cat version_liggghts.txt)" > version_liggghts.h.new
+printf '#define LIGGGHTS_VERSION "%s %s, %s"\n' \
+  "$(cat version_liggghts_branch.txt)" "$(cat version_liggghts.txt)" "$build_name" > version_liggghts.h.new
 if cmp -s version_liggghts.h.new version_liggghts.h.stable 2>/dev/null; then
   cp -p version_liggghts.h.stable version_liggghts.h
   rm -f version_liggghts.h.new

@@ -1,10 +1,12 @@
 #!/bin/sh
 # Fetch LIGGGHTS 3.8.0 from Debian's source package and unpack it.
-#   fetch_liggghts.sh BUILD_DIR
-# Leaves BUILD_DIR/LIGGGHTS-PUBLIC-3.8.0. No host name is written anywhere:
+#   fetch_liggghts.sh BUILD_DIR [DEST_DIR]
+# Keeps the tarball in BUILD_DIR/download and leaves DEST_DIR/LIGGGHTS-PUBLIC-3.8.0 (DEST_DIR defaults to
+# BUILD_DIR). No host name is written anywhere:
 # deb-src entries are derived from the machine's own apt sources.
 set -eu
-build=${1:?usage: fetch_liggghts.sh BUILD_DIR}
+build=${1:?usage: fetch_liggghts.sh BUILD_DIR [DEST_DIR]}
+dest=$(mkdir -p "${2:-$build}" && cd "${2:-$build}" && pwd)
 tarball=liggghts_3.8.0+repack1.orig.tar.xz
 sha256=c18721d9a870c5170f03b91e4f1ffe13335c66ed1f0ff2c64ebd3be91c37867a
 mkdir -p "$build/download"
@@ -32,8 +34,7 @@ if ! have_tarball; then
   have_tarball || { echo "fetch: ERROR: $tarball missing or checksum mismatch (see $build/download/apt-source.log)" >&2; exit 1; }
 fi
 echo "fetch: $tarball sha256 OK"
-cd ..
-if [ ! -f LIGGGHTS-PUBLIC-3.8.0/src/lammps.cpp ]; then
-  tar xJf "download/$tarball"
-  echo "fetch: unpacked LIGGGHTS-PUBLIC-3.8.0"
+if [ ! -f "$dest/LIGGGHTS-PUBLIC-3.8.0/src/lammps.cpp" ]; then
+  tar xJf "$tarball" -C "$dest"
+  echo "fetch: unpacked $dest/LIGGGHTS-PUBLIC-3.8.0"
 fi
