@@ -7,8 +7,14 @@
      F_n = 4/3 E* sqrt(R*) delta^1.5 - C_n sqrt(8 m* E* sqrt(R* delta)) v_n
 
    R* is the capped mean-curvature radius that `surface superquadric/midway`
-   stores in the contact history (offset "sqmidway_reff"); the model refuses
-   any other surface model.
+   supplies; the model refuses any surface model that does not declare
+   surface_supplies_curvature (ContactCapabilities, patches/0010).
+
+   Capabilities (set in the constructor): normal_uses_curvature_reff (the
+   surface model sets sidata.reff to the curvature R*, which the rolling models
+   after this one read too) and normal_potential_exponent_ratio = 5 (b/a of
+   U = 8/15 E* R*^(1/2) delta^(5/2): the surface model supplies the gradient of
+   U per unit force when its energyConsistent is on).
 
    Properties: youngsModulus (E, finite and > 0), poissonsRatio (nu in
    (-1, 0.5]) (peratomtype), coefficientNormalDamping (peratomtypepair, C_n
@@ -19,12 +25,11 @@
 
    sidata fields
      reads : itype, jtype, deltan, vn, meff, en, contact_point, i, j,
-             is_wall, area_ratio, contact_history[sqmidway_reff], reff
-             (fallback when there is no history), contact_history
-             [sqmidway_gradient] (energyConsistent: the force on i and the
-             torques on i and, for pairs, j are F times the stored
-             per-unit-force gradient of the Hertz potential; walls too)
-     writes: reff (= the curvature R* it used, for rolling_friction cdt), Fn, kn
+             is_wall, area_ratio, reff (= curvature.reff, R*), curvature
+             .gradient_valid and .gradient (the force on i and the torques
+             on i and, for pairs, j are F times the per-unit-force gradient
+             of the Hertz potential; walls too)
+     writes: Fn, kn
              (= 4/3 E* sqrt(R* delta), so kn*deltan is the elastic force),
              kt (= 8 G* sqrt(R* delta), for tangential history), gamman,
              gammat (= 2 C_n sqrt(kt m*), 0 with tangential_damping off),
@@ -56,9 +61,11 @@ namespace ContactModels
   {
   public:
     NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
-      NormalModelBase(lmp, hsetup, c), Geff(NULL), rstar_offset(-1), gradient_offset(-1),
-      tangential_damping(true), limitForce(false)
-    {}
+      NormalModelBase(lmp, hsetup, c), Geff(NULL), tangential_damping(true), limitForce(false)
+    {
+      c->capabilities.normal_uses_curvature_reff = true;
+      c->capabilities.normal_potential_exponent_ratio = 5.0;  // U = 8/15 E* R*^(1/2) delta^(5/2)
+    }
 
     void registerSettings(Settings & settings)
     {
@@ -71,9 +78,7 @@ namespace ContactModels
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase * cmb)
     {
-      rstar_offset = cmb->get_history_offset("sqmidway_reff");
-      gradient_offset = cmb->get_history_offset("sqmidway_gradient");
-      if (rstar_offset < 0)
+      if (!cmb->capabilities.surface_supplies_curvature)
         error->all(FLERR, "model hertz/curvature needs surface superquadric/midway (it supplies the curvature radius R*)");
     }
 
@@ -96,11 +101,7 @@ namespace ContactModels
     {
       if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
       const double pairEstar = Estar(sidata.itype, sidata.jtype), pairCn = Cn(sidata.itype, sidata.jtype);
-      const double * hist = sidata.contact_history;
-      // the surface model's curvature R*; without history, sidata.reff (its volume-equivalent R*)
-      double Rstar = hist ? hist[rstar_offset] : 0.0;
-      if (!(Rstar > 0.0)) Rstar = sidata.reff;
-      sidata.reff = Rstar;
+      const double Rstar = sidata.reff;  // the curvature R*, as declared (normal_uses_curvature_reff)
       const double deltan = sidata.deltan > 0.0 ? sidata.deltan : 0.0;
       const double meff = sidata.meff;
 
@@ -117,16 +118,16 @@ namespace ContactModels
       sidata.gammat = tangential_damping ? 2. * pairCn * std::sqrt(sidata.kt * meff) : 0.0;
 
       const double F = sidata.is_wall ? Fn * sidata.area_ratio : Fn;
-      const double * const gradient = hist && gradient_offset >= 0 ? &hist[gradient_offset] : NULL;
-      if (gradient && gradient[0] > 0.0) {
+      if (sidata.curvature.gradient_valid) {
         // energyConsistent: force and torques are F times the gradient of the Hertz potential per unit F_n
-        const double Fi[3] = {F * gradient[1], F * gradient[2], F * gradient[3]};
-        const double torque_i[3] = {F * gradient[4], F * gradient[5], F * gradient[6]};
+        const double * const gradient = sidata.curvature.gradient;
+        const double Fi[3] = {F * gradient[0], F * gradient[1], F * gradient[2]};
+        const double torque_i[3] = {F * gradient[3], F * gradient[4], F * gradient[5]};
         vectorAdd3D(i_forces.delta_F, Fi, i_forces.delta_F);
         vectorAdd3D(i_forces.delta_torque, torque_i, i_forces.delta_torque);
         if (!sidata.is_wall) {
           const double Fj[3] = {-Fi[0], -Fi[1], -Fi[2]};
-          const double torque_j[3] = {F * gradient[7], F * gradient[8], F * gradient[9]};
+          const double torque_j[3] = {F * gradient[6], F * gradient[7], F * gradient[8]};
           vectorAdd3D(j_forces.delta_F, Fj, j_forces.delta_F);
           vectorAdd3D(j_forces.delta_torque, torque_j, j_forces.delta_torque);
         }
@@ -159,8 +160,6 @@ namespace ContactModels
   private:
     SqmidwayInputs::TypePairTable Estar, Cn;
     double ** Geff;
-    int rstar_offset;  // the surface model's capped curvature R* (history "sqmidway_reff")
-    int gradient_offset;  // surface superquadric/midway's overlap gradient (energyConsistent)
     bool tangential_damping;
     bool limitForce;
   };

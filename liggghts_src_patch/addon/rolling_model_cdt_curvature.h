@@ -9,8 +9,10 @@
      e = (omega_i - omega_j) / |omega_i - omega_j|   (wall: omega_j = 0, no M_r,j)
 
    R_i, R_j: the local curvature radii of i and j at their surface points,
-   from `surface superquadric/midway` (history "sqmidway_ri", "sqmidway_rj");
-   with `rollingEffectiveRadius on` both are R* (angular momentum conserved).
+   from a surface model that supplies the contact's curvature (`surface
+   superquadric/midway`: ContactCapabilities::surface_supplies_curvature,
+   sidata.curvature, patches/0010); with `rollingEffectiveRadius on` both are
+   its R* (angular momentum conserved).
    Regularised: the torques are scaled down so that within one step they
    can stop the relative rotation but never reverse it.
    Without superquadric/midway: spheres use R_i = their radius (exact) and
@@ -25,8 +27,8 @@
 
    sidata fields
      reads : itype, jtype, i, j, is_wall, area_ratio, Fn, radi, radj, reff,
-             is_non_spherical, omega_i, omega_j (pair only),
-             contact_history[sqmidway_ri, sqmidway_rj, sqmidway_reff]
+             is_non_spherical, omega_i, omega_j (pair only), curvature.radius_i,
+             .radius_j and .reff (with a surface model that supplies them)
              (+ atom->rmass, radius, inertia, quaternion)
      writes: the torque increments of i (and j)
      history: none of its own
@@ -57,7 +59,7 @@ namespace ContactModels
   {
   public:
     RollingModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
-      RollingModelBase(lmp, hsetup, c), radius_offset(-1), rstar_offset(-1), radiiAreRstar(false)
+      RollingModelBase(lmp, hsetup, c), curvatureSupplied(false), radiiAreRstar(false)
     {}
 
     void registerSettings(Settings & settings)
@@ -69,9 +71,8 @@ namespace ContactModels
 
     void postSettings(IContactHistorySetup *, ContactModelBase * cmb)
     {
-      radius_offset = cmb->get_history_offset("sqmidway_ri");
-      rstar_offset = cmb->get_history_offset("sqmidway_reff");
-      if (radius_offset < 0 && !radiiAreRstar && atom->superquadric_flag)
+      curvatureSupplied = cmb->capabilities.surface_supplies_curvature;
+      if (!curvatureSupplied && !radiiAreRstar && atom->superquadric_flag)
         error->all(FLERR, "rolling_friction cdt/curvature: the local radius R_i of superquadric particles needs "
                    "surface superquadric/midway; use it, or rollingEffectiveRadius on");
     }
@@ -118,17 +119,16 @@ namespace ContactModels
     // R_i, R_j as documented above (wall: R_j = 0)
     void radii(const SurfacesIntersectData & sidata, double & Ri, double & Rj) const
     {
-      const double * hist = sidata.contact_history;
       if (radiiAreRstar) {
-        double Rstar = (hist && rstar_offset >= 0) ? hist[rstar_offset] : 0.0;  // superquadric/midway's curvature R*
+        double Rstar = curvatureSupplied ? sidata.curvature.reff : 0.0;
         if (!(Rstar > 0.0) && sidata.is_non_spherical) Rstar = sidata.reff;
         if (!(Rstar > 0.0)) Rstar = sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
         Ri = Rstar;
         Rj = sidata.is_wall ? 0.0 : Rstar;
         return;
       }
-      Ri = (hist && radius_offset >= 0) ? hist[radius_offset] : 0.0;
-      Rj = (hist && radius_offset >= 0) ? hist[radius_offset + 1] : 0.0;
+      Ri = curvatureSupplied ? sidata.curvature.radius_i : 0.0;
+      Rj = curvatureSupplied ? sidata.curvature.radius_j : 0.0;
       if (!(Ri > 0.0)) Ri = sidata.radi;
       if (sidata.is_wall) Rj = 0.0;
       else if (!(Rj > 0.0)) Rj = sidata.radj;
@@ -148,7 +148,7 @@ namespace ContactModels
     }
 
     SqmidwayInputs::TypePairTable coeffRollFrict;
-    int radius_offset, rstar_offset;  // history: the local radii R_i, R_j and the curvature R* of superquadric/midway
+    bool curvatureSupplied;  // the surface model supplies sidata.curvature (R_i, R_j, R*)
     bool radiiAreRstar;               // rollingEffectiveRadius on: R_i = R_j = R*
   };
 }

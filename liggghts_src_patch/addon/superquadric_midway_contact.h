@@ -85,6 +85,9 @@ struct PairContact {
   Vec3 surfaceGradientI, surfaceGradientJ;
   int iterations = 0;
   int fallbacks = 0;             // fallback stages this solve needed (line-searched restart, bisection)
+  // NO_CONTACT from the pre-screens, without a solve: midway is the warm start's (or mu = 0 without one)
+  // and midway.separatingAxis their verdict (-1: a support plane, 0-14: a box axis)
+  bool prescreened = false;
 };
 
 }  // namespace sqmidway

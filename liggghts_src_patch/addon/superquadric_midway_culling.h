@@ -131,6 +131,15 @@ inline SeparationCertificate issueCertificate(const Shape& si, const Pose& pi, c
   return c;
 }
 
+// The certificate of a pair from its result c of solvePairContact (si, pi, sj, pj the same pair): the gaps of
+// the pre-screens' verdict and of the warm start if they separated it, the gaps at the midway point a solve
+// found apart; none (margin 0) for a contact, a failed solve or a solve apart without a usable midway point.
+inline SeparationCertificate certificateFor(const Shape& si, const Pose& pi, const double* quatI, const Shape& sj,
+                                            const Pose& pj, const double* quatJ, const PairContact& c) {
+  if (c.status != ContactStatus::NO_CONTACT || !(c.prescreened || isUsable(c.midway))) return SeparationCertificate{};
+  return issueCertificate(si, pi, quatI, sj, pj, quatJ, c.prescreened ? c.midway.separatingAxis : -1, &c.midway);
+}
+
 }  // namespace sqmidway
 
 #endif  // SUPERQUADRIC_MIDWAY_CULLING_H

@@ -116,6 +116,7 @@ inline PairContact prescreenedContact(const MidwayPoint* warmStart, int verdict)
   r.midway.muChange = 0.0;
   r.midway.touching = false;
   r.midway.separatingAxis = verdict;
+  r.prescreened = true;
   return r;
 }
 

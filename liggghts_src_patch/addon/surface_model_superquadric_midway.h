@@ -12,13 +12,24 @@
                     primitive_wall_type, primitive_wall_param, primitive_wall_omega;
                     meshes: en, contact_point, mesh, j (the triangle), v_j
      writes (both): is_non_spherical = true, deltan (overlap), en (unit,
-                    from the partner into i), contact_point, reff (the
-                    volume-equivalent R* = radi radj/(radi+radj), wall: radi,
-                    i.e. what stock `hertz` uses with stock `surface
-                    superquadric` and curvatureLimitFactor 0), vn, vtr1-3,
-                    wr1-3, cri, crj (stock surfacesIntersectNonSpherical);
-                    wall: v_j (the wall's velocity at the contact point), and for
-                    primitive walls delta (centre minus wall point, along en)
+                    from the partner into i), contact_point, curvature (the
+                    typed per-step contract, contact_interface.h, patches/0010:
+                    reff = the mean-curvature R* of eq. 6, capped; radius_i,
+                    radius_j = the capped local radii R_i, R_j of sidata.i and
+                    sidata.j at their surface points (wall: R_i, and 0), for
+                    rolling_friction cdt/curvature (eq. 9); with energyConsistent
+                    on and a normal model that declares its potential
+                    (ContactCapabilities::normal_potential_exponent_ratio b/a), the
+                    force on i and the torques on i and j per unit normal force,
+                    -grad(delta + delta/((b/a) R*) R*), which hertz/curvature applies
+                    instead of F_n en at contact_point), reff (curvature.reff if
+                    the normal model declares normal_uses_curvature_reff, else the
+                    volume-equivalent R* = radi radj/(radi+radj), wall: radi, i.e.
+                    what stock `hertz` uses with stock `surface superquadric` and
+                    curvatureLimitFactor 0), vn, vtr1-3, wr1-3, cri, crj (stock
+                    surfacesIntersectNonSpherical); wall: v_j (the wall's velocity
+                    at the contact point), and for primitive walls delta (centre
+                    minus wall point, along en)
      writes (pair, not touching): contact_flags = 0 and the other models'
                     history values = 0 (what surfacesClose does for spheres)
      per particle:  shape, pose and solver counts in sqmidway::ParticleCache
@@ -28,29 +39,23 @@
               and mu over the last step, to extrapolate): the midway point of
               the previous step, relative to the centre of the particle
               with the lower tag, so both ranks and both orders of a pair
-              solve the same problem; a touching pair skips the pre-screens; sqmidway_reff: the mean-curvature R*
-              (eq. 6, capped) for `hertz/curvature`, published through
-              cmb->add_history_offset("sqmidway_reff"); sqmidway_ri, sqmidway_rj:
-              the capped local radii R_i, R_j of sidata.i and sidata.j at their
-              surface points (wall: R_i, and 0), for rolling_friction
-              cdt/curvature (eq. 9); sqmidway_gradient (10 values, pairs with
-              energyConsistent on): a flag, then the force on i and the torques
-              on i and j per unit normal force, -grad(delta + delta/(5R*) R*)
-              (the gradient of the Hertz potential of hertz/curvature divided
-              by F_n), which hertz/curvature applies instead of F_n en at
-              contact_point (flag 0: the plain force).
+              solve the same problem; a touching pair skips the pre-screens;
+              pairs: sqmidway_cull_* (a SeparationCertificate of an apart pair,
+              superquadric_midway_culling.h). Only state kept from step to
+              step: what one step computes for the next models is in curvature.
+   Capabilities (ContactCapabilities, set in the constructor):
+   surface_resolves_primitive_walls and surface_supplies_curvature.
    Walls: primitive planes and cylinders are detected and solved here, exactly
-   (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): the model
-   publishes the history name "primitive_wall_resolver", so fix wall/gran
-   (patches/0003) calls checkSurfaceIntersect for them instead of its
-   tangent-plane test. Meshes: fix wall/gran detects the contact
+   (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): fix
+   wall/gran (patches/0003, 0010) sees surface_resolves_primitive_walls and
+   calls checkSurfaceIntersect for them instead of its tangent-plane test. Meshes: fix wall/gran detects the contact
    (resolveTriSuperquadricContact) and supplies the normal and a point of the
    face or edge plane; this model re-solves the overlap, the deepest point and
    R* exactly against the triangle's plane (face contacts, counted once per
    flat patch: superquadric_midway_mesh_patches.h) or stock's edge plane. The
    wall velocity at the contact point is omega x r for a cylinder turned by
    `shear`, and the barycentric interpolation of the node velocities for a
-   moving mesh. Wall contacts store sqmidway_gradient too (force and torque
+   moving mesh. Wall contacts supply curvature.gradient too (force and torque
    on i per unit normal force, superquadric_midway_wall_gradient.h).
    Non-finite and escaped particles are stopped by fix check/particles
    (every model's decks use it); the solver summary at exit is summed over
@@ -102,11 +107,8 @@ namespace ContactModels
     // NONE: a new pair or a failed solve; APART: not touching, the other models' history cleared (a
     // midway point if WARM_MU > 0); TOUCHING: in contact at the stored midway point.
     enum { STATE_NONE = 0, STATE_APART = 1, STATE_TOUCHING = 2 };
-    enum { GRADIENT_VALUES = 10 };
+    enum { WARM_VALUES = WARM_DMU + 1 };
     int warm_offset;
-    int reff_offset;
-    int radius_offset;  // local radii of sidata.i and sidata.j at their surface points
-    int gradient_offset;  // flag (0: none), then force on i and torques on i, j per unit Hertz force
     int certificate_offset;  // pairs: a SeparationCertificate of an apart pair (superquadric_midway_culling.h)
     int others_offset;  // history values [others_offset, history_end) belong to the other models
     int history_end;
@@ -159,7 +161,8 @@ namespace ContactModels
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
         SurfaceModelBase(lmp, hsetup, cmb), history_end(-1), wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL),
         warned_failure(false), inPass(false), cache(&own_cache), warned_degenerate(false),
-        curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true), separationCulling(true)
+        curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true), separationCulling(true),
+        reffIsCurvature(false), potentialExponentRatio(0.0)
     {
       if (!atom->superquadric_flag)
         error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
@@ -173,24 +176,15 @@ namespace ContactModels
       hsetup->add_history_value("sqmidway_axis", "0");
       for (const char * name : {"sqmidway_dwx", "sqmidway_dwy", "sqmidway_dwz", "sqmidway_dmu"})
         hsetup->add_history_value(name, "0");
-      reff_offset = hsetup->add_history_value("sqmidway_reff", "0");
-      cmb->add_history_offset("sqmidway_reff", reff_offset);
-      radius_offset = hsetup->add_history_value("sqmidway_ri", "0");
-      hsetup->add_history_value("sqmidway_rj", "0");
-      cmb->add_history_offset("sqmidway_ri", radius_offset);
-      gradient_offset = hsetup->add_history_value("sqmidway_gradient", "0");
-      for (const char * name : {"sqmidway_fix", "sqmidway_fiy", "sqmidway_fiz", "sqmidway_tix", "sqmidway_tiy",
-                                "sqmidway_tiz", "sqmidway_tjx", "sqmidway_tjy", "sqmidway_tjz"})
-        hsetup->add_history_value(name, "0");
-      cmb->add_history_offset("sqmidway_gradient", gradient_offset);
       certificate_offset = -1;  // walls keep no certificate
       if (!wallModel) {
         certificate_offset = hsetup->add_history_value("sqmidway_cull_margin", "0");
         for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
           hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
       }
-      others_offset = wallModel ? gradient_offset + GRADIENT_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
-      cmb->add_history_offset("primitive_wall_resolver", warm_offset);  // a capability flag for fix wall/gran
+      others_offset = wallModel ? warm_offset + WARM_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
+      cmb->capabilities.surface_resolves_primitive_walls = true;
+      cmb->capabilities.surface_supplies_curvature = true;
     }
 
     ~SurfaceModel() { sqmidway::printSolverSummary(lmp, diag, wallModel); }
@@ -206,9 +200,12 @@ namespace ContactModels
       settings.registerOnOff("separationCulling", separationCulling, true);
     }
 
-    inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase *)
+    inline void postSettings(IContactHistorySetup * hsetup, ContactModelBase * cmb)
     {
-      // All models have registered their history by now (constructors run before postSettings).
+      // All models have registered their history and declared their capabilities by now (constructors run
+      // before postSettings).
+      reffIsCurvature = cmb->capabilities.normal_uses_curvature_reff;
+      potentialExponentRatio = energyConsistent ? cmb->capabilities.normal_potential_exponent_ratio : 0.0;
       if (PairGran * pair = dynamic_cast<PairGran *>(hsetup)) history_end = pair->dnum_pair();
       else if (FixWallGran * wall = dynamic_cast<FixWallGran *>(hsetup)) history_end = wall->dnum();
       const std::string bad = sqmidway::validateCurvatureCapFactor(curvatureCapFactor);
@@ -253,23 +250,7 @@ namespace ContactModels
       }
       const sqmidway::MidwayPoint * const warmStart = hist ? &warm : nullptr;
       const bool spheres = shapeA.path == sqmidway::ShapePath::SPHERE && shapeB.path == sqmidway::ShapePath::SPHERE;
-      const int verdict = spheres ? -2 : sqmidway::prescreenPair(shapeA, poseA, shapeB, poseB, warmStart);
-      if (verdict >= -1) {  // separated by a plane: no solve, the warm start's midway point is kept
-        ++diag.prescreened;
-        recordSolve(sidata.i, 0, 0, false);
-        if (sidata.j < atom->nlocal) recordSolve(sidata.j, 0, 0, false);
-        if (hist) {
-          hist[warm_offset + WARM_STATE] = STATE_APART;
-          if (!sqmidway::isUsable(warm)) hist[warm_offset + WARM_MU] = 0.0;
-          for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
-          hist[warm_offset + WARM_AXIS] = verdict + 1;
-          certify(hist, a, shapeA, poseA, b, shapeB, poseB, verdict, warmStart);
-        }
-        if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
-        return false;
-      }
-      const sqmidway::PairContact c = spheres ? sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, warmStart, solver, diag)
-                                              : sqmidway::solveMidwayContact(shapeA, poseA, shapeB, poseB, warmStart, solver, diag);
+      const sqmidway::PairContact c = sqmidway::solvePairContact(shapeA, poseA, shapeB, poseB, warmStart, solver, diag);
       const bool failed = c.status == sqmidway::ContactStatus::FAILED;
       recordSolve(sidata.i, c.iterations, c.fallbacks, failed);
       if (sidata.j < atom->nlocal) recordSolve(sidata.j, c.iterations, c.fallbacks, failed);
@@ -290,11 +271,17 @@ namespace ContactModels
           put(c.midway.offsetFromCentreI, &hist[warm_offset + WARM_X]);
           put(c.midway.offsetChange, &hist[warm_offset + WARM_DX]);
           hist[warm_offset + WARM_DMU] = c.midway.muChange;
+        } else {
+          for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
         }
         hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
-        hist[certificate_offset] = 0.0;  // no certificate unless found apart (spheres: the closed form is cheaper)
-        if (!spheres && c.status == sqmidway::ContactStatus::NO_CONTACT && usable)
-          certify(hist, a, shapeA, poseA, b, shapeB, poseB, -1, &c.midway);
+        // none for spheres (their closed form is cheaper than the certificate test) and without culling (so
+        // that no stale certificate outlives a run without it)
+        sqmidway::storeCertificate(separationCulling && !spheres
+                                       ? sqmidway::certificateFor(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
+                                                                  atom->quaternion[b], c)
+                                       : sqmidway::SeparationCertificate{},
+                                   &hist[certificate_offset]);
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
@@ -305,25 +292,24 @@ namespace ContactModels
       const double sign = iFirst ? -1.0 : 1.0;
       put(sign * c.normal, sidata.en);
       put(c.contactPoint, sidata.contact_point);
-      if (hist) hist[gradient_offset] = 0.0;
+      ContactCurvature & curvature = sidata.curvature;
+      curvature.reff = c.effectiveRadius;
+      curvature.radius_i = iFirst ? c.radiusI : c.radiusJ;
+      curvature.radius_j = iFirst ? c.radiusJ : c.radiusI;
+      curvature.gradient_valid = false;
       sqmidway::RigidGradient g;
-      // Hertz potential U = 8/15 E* sqrt(R*) delta^2.5: -grad U = -F_n grad(delta + delta/(5 R*) R*),
-      // F_n = dU/d(delta). Stored per unit F_n, in sidata's order of i and j.
-      const double radiusWeight = c.overlap / (5.0 * c.effectiveRadius);
-      if (energyConsistent && hist &&
-          sqmidway::potentialGradient(shapeA, poseA, shapeB, poseB, c, radiusWeight, solver, g)) {
-        hist[gradient_offset] = 1.0;
-        put(-1.0 * (iFirst ? g.centreI : g.centreJ), &hist[gradient_offset + 1]);
-        put(-1.0 * (iFirst ? g.rotationI : g.rotationJ), &hist[gradient_offset + 4]);
-        put(-1.0 * (iFirst ? g.rotationJ : g.rotationI), &hist[gradient_offset + 7]);
+      // A potential U = k R*^a delta^b (Hertz: a = 1/2, b = 5/2): -grad U = -F_n grad(delta + delta/((b/a) R*) R*),
+      // F_n = dU/d(delta). Per unit F_n, in sidata's order of i and j.
+      if (potentialExponentRatio > 0.0 &&
+          sqmidway::potentialGradient(shapeA, poseA, shapeB, poseB, c,
+                                      c.overlap / (potentialExponentRatio * c.effectiveRadius), solver, g)) {
+        curvature.gradient_valid = true;
+        put(-1.0 * (iFirst ? g.centreI : g.centreJ), &curvature.gradient[0]);
+        put(-1.0 * (iFirst ? g.rotationI : g.rotationJ), &curvature.gradient[3]);
+        put(-1.0 * (iFirst ? g.rotationJ : g.rotationI), &curvature.gradient[6]);
       }
       sidata.deltan = c.overlap;
-      sidata.reff = sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
-      if (hist) {
-        hist[reff_offset] = c.effectiveRadius;
-        hist[radius_offset] = iFirst ? c.radiusI : c.radiusJ;
-        hist[radius_offset + 1] = iFirst ? c.radiusJ : c.radiusI;
-      }
+      sidata.reff = reffIsCurvature ? c.effectiveRadius : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
       return true;
     }
 
@@ -367,18 +353,6 @@ namespace ContactModels
     inline void tally_pw(double, int, int, int) {}
 
   private:
-    // Stores the certificate of a pair (a, b, canonical order) found apart: by the pre-screens (their box
-    // axis, or -1, and the warm start) or by a solve (-1 and its midway point).
-    void certify(double * hist, int a, const sqmidway::Shape & shapeA, const sqmidway::Pose & poseA, int b,
-                 const sqmidway::Shape & shapeB, const sqmidway::Pose & poseB, int boxAxis,
-                 const sqmidway::MidwayPoint * midway)
-    {
-      if (!separationCulling) return;
-      sqmidway::storeCertificate(sqmidway::issueCertificate(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
-                                                            atom->quaternion[b], boxAxis, midway),
-                                 &hist[certificate_offset]);
-    }
-
     // The pair (a, b) in canonical order is still apart by its certificate (history values `certificate`),
     // judged from the centres, quaternions and shapes alone, before any pose is built.
     bool stillApart(int a, int b, const double * certificate)
@@ -416,8 +390,8 @@ namespace ContactModels
       return x;
     }
 
-    // Stores a solved wall contact: deltan, contact_point, the history radii (R_i; the wall's own is 0)
-    // and, with energyConsistent, the force and torque per unit normal force, -grad(delta + delta/(5R*) R*)
+    // Stores a solved wall contact: deltan, contact_point, the curvature (R_i; the wall's own is 0) and,
+    // with a declared potential, the force and torque per unit normal force, -grad(delta + delta/((b/a) R*) R*)
     // (superquadric_midway_wall_gradient.h). False, with zero overlap, if there is no contact or the
     // solve failed (counted).
     bool publishWallContact(SurfacesIntersectData & sidata, const sqmidway::WallContact & w,
@@ -427,20 +401,20 @@ namespace ContactModels
       recordWallSolve(sidata.i, w.status == sqmidway::ContactStatus::FAILED);
       sidata.deltan = contact ? w.overlap : 0.0;
       if (contact) put(w.contactPoint, sidata.contact_point);
-      if (double * const hist = sidata.contact_history) {
-        const double radius = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
-        hist[reff_offset] = contact ? w.effectiveRadius : radius;
-        hist[radius_offset] = radius;
-        hist[radius_offset + 1] = 0.0;
-        hist[gradient_offset] = 0.0;
-        sqmidway::WallGradient g;
-        if (contact && energyConsistent &&
-            sqmidway::wallPotentialGradient(shape, pose, w, w.overlap / (5.0 * w.effectiveRadius), solver, g)) {
-          hist[gradient_offset] = 1.0;
-          put(-1.0 * g.centre, &hist[gradient_offset + 1]);
-          put(-1.0 * g.rotation, &hist[gradient_offset + 4]);
-          put(sqmidway::Vec3{}, &hist[gradient_offset + 7]);
-        }
+      ContactCurvature & curvature = sidata.curvature;
+      const double radius = w.particleRadius > 0.0 ? w.particleRadius : sidata.radi;
+      curvature.reff = contact ? w.effectiveRadius : radius;
+      curvature.radius_i = radius;
+      curvature.radius_j = 0.0;
+      curvature.gradient_valid = false;
+      sqmidway::WallGradient g;
+      if (contact && potentialExponentRatio > 0.0 &&
+          sqmidway::wallPotentialGradient(shape, pose, w, w.overlap / (potentialExponentRatio * w.effectiveRadius),
+                                          solver, g)) {
+        curvature.gradient_valid = true;
+        put(-1.0 * g.centre, &curvature.gradient[0]);
+        put(-1.0 * g.rotation, &curvature.gradient[3]);
+        put(sqmidway::Vec3{}, &curvature.gradient[6]);
       }
       return contact;
     }
@@ -450,11 +424,10 @@ namespace ContactModels
     void skipMeshContact(SurfacesIntersectData & sidata)
     {
       sidata.deltan = 0.0;
-      if (double * const hist = sidata.contact_history) {
-        hist[gradient_offset] = 0.0;
-        hist[reff_offset] = sidata.radi;
+      sidata.curvature = ContactCurvature();
+      sidata.curvature.reff = sidata.curvature.radius_i = sidata.radi;
+      if (double * const hist = sidata.contact_history)
         for (int k = others_offset; k < history_end; ++k) hist[k] = 0.0;
-      }
     }
 
     // Primitive wall (fix wall/gran calls checkSurfaceIntersect with is_wall, patches/0003): the exact
@@ -507,7 +480,6 @@ namespace ContactModels
     {
       sidata.is_non_spherical = true;
       cache->reserve(atom->nmax);
-      sidata.reff = sidata.radi;
       if (sidata.mesh) {
         meshContact(sidata);
       } else if (sidata.primitive_wall_omega) {
@@ -518,6 +490,7 @@ namespace ContactModels
         put(cross(sqmidway::Vec3{om[0], om[1], om[2]}, r), wallVelocity);
         sidata.v_j = wallVelocity;
       }
+      sidata.reff = reffIsCurvature ? sidata.curvature.reff : sidata.radi;
     }
 
     // A contact fix wall/gran found with triangle sidata.j (resolveTriSuperquadricContact), solved exactly
@@ -587,6 +560,8 @@ namespace ContactModels
     double curvatureCapFactor;
     bool energyConsistent;
     bool separationCulling;
+    bool reffIsCurvature;  // the normal model takes sidata.reff to be the curvature R*
+    double potentialExponentRatio;  // b/a of the normal model's potential with energyConsistent on; 0: no gradient
   };
 }
 }

@@ -217,13 +217,8 @@ TEST(Culling, AgreesWithTheUnscreenedSolveAtEveryStepOfApproachContactAndSeparat
       ASSERT_EQ(screened.status, plain.status) << "pair " << k << " step " << step;
       contacts += plain.status == ContactStatus::CONTACT;
       apart = screened.status == ContactStatus::NO_CONTACT;
-      certificate = SeparationCertificate{};
-      if (diag.prescreened > 0) {  // as the add-on: the gap of the pre-screen's plane, of the warm start's
-        const int verdict = prescreenPair(si, pi, sj, pj, haveCarried ? &carried : nullptr);
-        certificate = issueCertificate(si, pi, qi.data(), sj, pj, qj.data(), verdict, haveCarried ? &carried : nullptr);
-      } else if (apart && isUsable(screened.midway)) {  // solved apart: the gap at its midway point
-        certificate = issueCertificate(si, pi, qi.data(), sj, pj, qj.data(), -1, &screened.midway);
-      }
+      ASSERT_EQ(screened.prescreened, diag.prescreened > 0) << "pair " << k << " step " << step;
+      certificate = certificateFor(si, pi, qi.data(), sj, pj, qj.data(), screened);  // as the add-on
       carried = screened.midway;
       haveCarried = true;
     }

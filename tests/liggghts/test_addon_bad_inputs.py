@@ -199,6 +199,21 @@ ROWS = [
         "finite and > 0",
     ),
 ]
+# the model string: a sub-model that needs the contact's curvature, with a surface model that does not
+# declare that it supplies it (ContactCapabilities, patches/0010), refused when the pair style is set up
+ROWS += [
+    (
+        "hertz/curvature on stock surface superquadric",
+        dict(contact_model=ADDON.replace("superquadric/midway", "superquadric")),
+        "model hertz/curvature needs surface superquadric/midway (it supplies the curvature radius R*)",
+    ),
+    (
+        "cdt/curvature local radii on stock surface superquadric",
+        dict(contact_model="model hertz tangential history rolling_friction cdt/curvature surface superquadric"),
+        "rolling_friction cdt/curvature: the local radius R_i of superquadric particles needs surface "
+        "superquadric/midway; use it, or rollingEffectiveRadius on",
+    ),
+]
 # Stock LIGGGHTS `set` rejects these before the add-on sees them, with error->one (screen only) and
 # messages that do not name the value.
 STOCK_SET_ROWS = [

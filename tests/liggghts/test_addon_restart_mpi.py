@@ -95,6 +95,15 @@ def test_restart_midway_undamped_frictional_contact_reproduces_uninterrupted_run
     assert err < 1e-10  # measured: 0 (bit-identical)
 
 
+def test_restart_of_an_older_history_layout_is_refused(liggghts, tmp_path):
+    # tests/decks/pair_history_layout_v1.restart: stage 1 of in.addon_restart (the pair in contact at step 200)
+    # written by the build whose pair history also carried the per-step curvature (R*, R_i, R_j and the
+    # gradient, 35 surface values); the history now holds the warm start and the certificate only (22)
+    proc = liggghts(RESTART_DECK, check=False, stage=2, restart=DECKS / "pair_history_layout_v1.restart")
+    assert proc.returncode != 0
+    assert "saved simulation state used different contact history model - can not restart" in proc.stdout
+
+
 def test_restart_midway_second_half_on_two_ranks_reproduces_uninterrupted_run(liggghts, tmp_path):
     # The same, the second invocation on np 2 (processors * 1 1: the contact straddles the rank boundary
     # x = 0), which needs `communicate single vel yes` re-issued after read_restart.
