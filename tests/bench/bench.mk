@@ -5,7 +5,7 @@
 SRC_DIR ?= build/LIGGGHTS-PUBLIC-3.8.0/src
 OUT_DIR ?= build/bench
 BENCH   := tests/bench
-ADDON   := liggghts_src_patch/addon
+ADDON   := liggghts_src_patch/addon/kernels
 
 CXX      := mpicxx
 CPPFLAGS := -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -I$(BENCH) -I$(ADDON) -I$(SRC_DIR) -isystem /usr/include/eigen3

@@ -4,7 +4,7 @@ alternately on the same pairs, and the add-on's mean cost per call of each, by s
 A script that prints numbers, not a test.
 
     make bench-build                                   # after: build/bench/contact_bench
-    make -f tests/bench/bench.mk OUT_DIR=build/bench-before ADDON=<a copy of an earlier addon/>
+    make -f tests/bench/bench.mk OUT_DIR=build/bench-before ADDON=<an earlier addon/kernels/ or flat addon/>
     .venv/bin/python tests/bench/kernel_ab.py build/bench-before/contact_bench build/bench/contact_bench \\
         [--rounds 3] [--pairs 2000] [--reps 5] [--whole-blockiness]
 """

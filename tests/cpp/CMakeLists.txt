@@ -1,5 +1,5 @@
 # GoogleTest suite and reference CLI for the header-only superquadric midway kernels.
-# Builds against liggghts_src_patch/addon only, never against LIGGGHTS.
+# Builds against liggghts_src_patch/addon/kernels only, never against LIGGGHTS.
 cmake_minimum_required(VERSION 3.16)
 project(superquadric_midway_kernel_tests CXX)
 
@@ -15,7 +15,7 @@ enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(ADDON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../liggghts_src_patch/addon)
+set(ADDON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../liggghts_src_patch/addon/kernels)
 
 add_executable(sq_kernel_tests
   test_shape_function.cpp

@@ -9,7 +9,7 @@ import vtk
 from scipy.spatial.transform import Rotation
 from vtk.util.numpy_support import vtk_to_numpy
 
-from conftest import DECKS, LIGGGHTS, mpi_env
+from conftest import DECKS, LIGGGHTS, REPO, mpi_env
 
 COLLISION = DECKS / "in.two_particle_collision"
 
@@ -109,3 +109,32 @@ def test_blockiness_below_two_is_a_clear_error(tmp_path, np_ranks):
     )
     assert proc.returncode != 0
     assert "Invalid blockiness (<2) in set command" in proc.stdout + proc.stderr
+
+
+TARBALL = REPO / "build" / "download" / "liggghts_3.8.0+repack1.orig.tar.xz"
+
+
+def test_apply_sh_applies_the_series_once_and_refuses_a_patch_changed_since(tmp_path):
+    # A later patch of the series (0010) changes lines an earlier one (0003) added, so that the earlier one
+    # no longer reverse-applies: the second run must still find every patch in place, by its record.
+    if not TARBALL.exists():
+        pytest.fail(f"{TARBALL} is missing: run `make liggghts` first")
+    subprocess.run(["tar", "xJf", str(TARBALL), "-C", str(tmp_path)], check=True)
+    root = tmp_path / "LIGGGHTS-PUBLIC-3.8.0"
+    series = sorted(path.name for path in (REPO / "liggghts_src_patch" / "patches").glob("*.patch"))
+
+    def apply(script=REPO / "liggghts_src_patch" / "apply.sh"):
+        return subprocess.run(["sh", str(script), str(root)], capture_output=True, text=True, timeout=300)
+
+    first, second = apply(), apply()
+    assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
+    assert [line.split()[1].rstrip(":") for line in first.stdout.splitlines() if line.endswith(": applied")] == series
+    assert second.stdout.count(": already applied") == len(series)
+
+    copy = tmp_path / "liggghts_src_patch"
+    subprocess.run(["cp", "-r", str(REPO / "liggghts_src_patch"), str(copy)], check=True)
+    changed = copy / "patches" / series[-1]
+    changed.write_text("Reason: a changed text.\n" + changed.read_text())
+    refused = apply(copy / "apply.sh")
+    assert refused.returncode == 1
+    assert f"apply.sh: ERROR: patch {series[-1]} changed since it was applied to {root}" in refused.stderr

@@ -1,7 +1,7 @@
 """Independent high-accuracy reference for superquadric pair contact geometry (numpy + scipy).
 
 Shared by tests/python/test_kernels_reference.py and the benchmarks in tests/bench/. It shares only the
-definitions with the C++ kernels (liggghts_src_patch/addon/superquadric_midway_kernels.h):
+definitions with the C++ kernels (liggghts_src_patch/addon/kernels/superquadric_midway_kernels.h):
 
 * shape function  G = (F + 1)^(1/n1) - 1, F from Wang & Ji eq. 1 written out directly
   (n1 = LIGGGHTS blockiness[0] on z and outside, n2 = blockiness[1] on x, y);

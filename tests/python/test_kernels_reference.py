@@ -1,6 +1,6 @@
 """Superquadric midway kernels against an independent scipy reference on 10,000 random pairs.
 
-The kernel (liggghts_src_patch/addon/superquadric_midway_kernels.h, via build/tests-cpp/sq_contact_cli)
+The kernel (liggghts_src_patch/addon/kernels/superquadric_midway_kernels.h, via build/tests-cpp/sq_contact_cli)
 solves Wang & Ji eqs. 2-3 by Newton. The reference (superquadric_reference.py: SLSQP on
 min max(G_i, G_j), Levenberg-Marquardt polish, brentq for the surface points) shares only the definitions.
 

@@ -1,0 +1,97 @@
+/* ----------------------------------------------------------------------
+   What both halves of `surface superquadric/midway` share: the particle
+   access (each particle's validated shape and pose in the ParticleCache of
+   atom_style superquadric/midway, or the model's own), the solver settings,
+   the solver counts, the model's settings and the history range of the other
+   models. surface_model_superquadric_midway.h (the pair adapter and the
+   LIGGGHTS interface) derives from superquadric_midway_wall_contacts.h (the
+   wall adapter), which derives from this. GPL v2 or later, like LIGGGHTS.
+
+   sidata fields: none (see the two adapters).
+------------------------------------------------------------------------- */
+
+#ifndef SUPERQUADRIC_MIDWAY_SURFACE_CORE_H_
+#define SUPERQUADRIC_MIDWAY_SURFACE_CORE_H_
+
+#include "surface_model_base.h"
+#include "atom.h"
+#include "atom_vec_superquadric_midway.h"
+#include "error.h"
+#include "fix_wall_gran.h"
+#include "update.h"
+#include "superquadric_midway_kernels.h"
+#include "superquadric_midway_particle_cache.h"
+#include <cstdio>
+#include <string>
+
+namespace LIGGGHTS {
+namespace ContactModels
+{
+  class SqmidwaySurfaceCore : public SurfaceModelBase
+  {
+  protected:
+    SqmidwaySurfaceCore(LAMMPS * lmp, IContactHistorySetup * hsetup, ContactModelBase * cmb) :
+        SurfaceModelBase(lmp, hsetup, cmb), others_offset(-1), history_end(-1),
+        wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL), warned_failure(false), cache(&own_cache),
+        curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true),
+        separationCulling(true), reffIsCurvature(false), potentialExponentRatio(0.0)
+    {
+      if (!atom->superquadric_flag)
+        error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
+      if (AtomVecSuperquadricMidway * avec = dynamic_cast<AtomVecSuperquadricMidway *>(atom->avec))
+        cache = &avec->particleCache();
+    }
+
+    int others_offset;  // history values [others_offset, history_end) belong to the other models
+    int history_end;
+    bool wallModel;     // the model of a fix wall/gran (else of pair gran)
+    sqmidway::SolverSettings solver;
+    sqmidway::Diagnostics diag;
+    bool warned_failure;
+    sqmidway::ParticleCache own_cache;  // used with stock atom_style superquadric
+    sqmidway::ParticleCache * cache;    // atom_style superquadric/midway's, or own_cache
+
+    const sqmidway::Shape & shapeOf(int k)
+    {
+      std::string bad;
+      const sqmidway::Shape & shape = cache->shape(k, atom->shape[k], atom->blockiness[k], bad);
+      if (!bad.empty()) error->one(FLERR, ("surface superquadric/midway: " + bad).c_str());
+      return shape;
+    }
+    // The pose carries the world quadric of shape, which is shapeOf(k).
+    const sqmidway::Pose & poseOf(int k, const sqmidway::Shape & shape)
+    {
+      return cache->pose(k, atom->x[k], atom->quaternion[k], shape);
+    }
+    void recordSolve(int k, int iterations, int fallbacks, bool failed)
+    {
+      cache->record(k, update->ntimestep, iterations, fallbacks, failed);
+    }
+    void recordWallSolve(int k, bool failed)
+    {
+      ++diag.wallSolves;
+      if (failed) { ++diag.wallFailures; countFailure("wall"); }
+      cache->recordWall(k, update->ntimestep, 0, failed);
+    }
+    static void put(const sqmidway::Vec3 & v, double * out) { out[0] = v.x; out[1] = v.y; out[2] = v.z; }
+    void countFailure(const char * where)
+    {
+      if (!warned_failure) {
+        warned_failure = true;
+        char msg[200];
+        snprintf(msg, sizeof msg, "surface superquadric/midway: a %s contact solve FAILED; no force applied "
+                 "(counted, see the summary at exit)", where);
+        error->warning(FLERR, msg);
+      }
+    }
+
+    double curvatureCapFactor;
+    bool energyConsistent;
+    bool separationCulling;
+    bool reffIsCurvature;  // the normal model takes sidata.reff to be the curvature R*
+    double potentialExponentRatio;  // b/a of the normal model's potential with energyConsistent on; 0: no gradient
+  };
+}
+}
+
+#endif // SUPERQUADRIC_MIDWAY_SURFACE_CORE_H_
