@@ -6,18 +6,12 @@ from pathlib import Path
 
 import pytest
 
+from mk.joblist import mpi_env
+
 REPO = Path(__file__).resolve().parents[1]
 # LIGGGHTS_BIN lets a second build (e.g. make liggghts BUILD=build-addon) run the same tests
 LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts")).resolve()
 DECKS = REPO / "tests" / "decks"
-
-
-def mpi_env():
-    env = dict(os.environ)
-    if os.geteuid() == 0:  # Open MPI refuses root unless told
-        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
-        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
-    return env
 
 
 def run_liggghts(deck, cwd, np=1, variables=None, timeout=600):

@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from mk.joblist import mpi_env
+
 REPO = Path(__file__).resolve().parents[2]
 GOLD = Path(__file__).resolve().parent
 DECKS = REPO / "tests" / "decks"
@@ -108,13 +110,6 @@ SCENES = {
     ),
     "drum_40_particles": (REPO / "inputs" / "in.drum_periodic", dict(TINY_DRUM, root=REPO), "dump", DRUM_TOLERANCES),
 }
-
-
-def mpi_env() -> dict:
-    env = dict(os.environ)
-    if os.geteuid() == 0:  # Open MPI refuses root unless told
-        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    return env
 
 
 def run_scene(name: str, workdir: Path, np_ranks: int = 1, overrides: dict | None = None) -> pd.DataFrame:

@@ -17,7 +17,6 @@ without the add-on (`make stock-reference` builds it in build/stock/ and rewrite
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 import sys
@@ -26,6 +25,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
+
+from mk.joblist import mpi_env
 
 REPO = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
@@ -56,14 +57,6 @@ EXAMPLES = {
         shorten=((r"run\s+50000 upto", "run 25000 upto"),),
     ),
 }
-
-
-def mpi_env() -> dict[str, str]:
-    env = dict(os.environ)
-    if os.geteuid() == 0:  # Open MPI refuses root unless told
-        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
-        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
-    return env
 
 
 def edited_deck(example: Example) -> str:
