@@ -47,10 +47,12 @@
               step: what one step computes for the next models is in curvature.
    Capabilities (ContactCapabilities, set in the constructor):
    surface_resolves_primitive_walls and surface_supplies_curvature.
-   Walls: primitive planes and cylinders are detected and solved here, exactly
+   Walls (the wall adapter, superquadric_midway_wall_contacts.h): primitive
+   planes and cylinders are detected and solved exactly
    (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): fix
    wall/gran (patches/0003, 0010) sees surface_resolves_primitive_walls and
-   calls checkSurfaceIntersect for them instead of its tangent-plane test. Meshes: fix wall/gran detects the contact
+   calls checkSurfaceIntersect for them instead of its tangent-plane test.
+   Meshes: fix wall/gran detects the contact
    (resolveTriSuperquadricContact) and supplies the normal and a point of the
    face or edge plane; this model re-solves the overlap, the deepest point and
    R* exactly against the triangle's plane (face contacts, counted once per
