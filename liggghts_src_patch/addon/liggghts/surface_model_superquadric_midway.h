@@ -218,13 +218,14 @@ namespace ContactModels
           for (int k = WARM_DX; k <= WARM_DMU; ++k) hist[warm_offset + k] = 0.0;
         }
         hist[warm_offset + WARM_AXIS] = c.midway.separatingAxis + 1;
-        // none for spheres (their closed form is cheaper than the certificate test) and without culling (so
-        // that no stale certificate outlives a run without it)
-        sqmidway::storeCertificate(separationCulling && !spheres
-                                       ? sqmidway::certificateFor(shapeA, poseA, atom->quaternion[a], shapeB, poseB,
-                                                                  atom->quaternion[b], c)
-                                       : sqmidway::SeparationCertificate{},
-                                   &hist[certificate_offset]);
+        // none (margin 0) for spheres (their closed form is cheaper than the certificate test) and without
+        // culling (so that no stale certificate outlives a run without it); only a pair found apart stores one
+        const sqmidway::SeparationCertificate certificate =
+            separationCulling && !spheres
+                ? sqmidway::certificateFor(shapeA, poseA, atom->quaternion[a], shapeB, poseB, atom->quaternion[b], c)
+                : sqmidway::SeparationCertificate{};
+        if (certificate.margin > 0.0) sqmidway::storeCertificate(certificate, &hist[certificate_offset]);
+        else hist[certificate_offset] = 0.0;
       }
       if (c.status != sqmidway::ContactStatus::CONTACT) {
         if (state != STATE_APART) separated(sidata);  // an apart pair's other history is zero already
