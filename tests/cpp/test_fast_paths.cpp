@@ -1,7 +1,8 @@
 // Each fast path of the kernels against the path it replaces: the ellipsoid's world-frame quadric against
 // the body-frame formulas, and the pre-screens (support functions, the last separating axis first,
 // touching pairs skipping the screens) against the plain solve, the extrapolated warm start, the
-// quaternion path of the rolling model and the per-pass particle cache.
+// quaternion path of the rolling model, the per-pass particle cache and the ellipsoid's farthest point
+// inside a drum.
 #include "superquadric_midway_particle_cache.h"
 #include "test_helpers.h"
 
@@ -101,6 +102,63 @@ TEST(QuadricPath, EllipsoidContactsEqualTheGeneralPath) {
     EXPECT_NEAR(fast.effectiveRadius, slow.effectiveRadius, 1e-9 * slow.effectiveRadius) << "pair " << k;
   }
   EXPECT_GT(contacts, 150);
+}
+
+TEST(CylinderWall, EllipsoidFarthestPointEqualsTheSampledGeneralPath) {
+  // Spheres and ellipsoids inside a drum take their farthest point from the projected ellipse
+  // (detail::farthestDirectionOfEllipse, no sampling); the same shapes on the GENERAL path are sampled
+  // (detail::farthestAngleSampled). Shapes from oblate to long prolate, any orientation, in two drum
+  // sizes, from well inside to deep in the wall: the same contact, overlap, normal and R*. In the
+  // smaller drum the longest shapes are partly sampled on both paths.
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> depth(-0.6, 0.4), along(-3.0, 3.0), angle(-3.14159, 3.14159);
+  const Vec3 axisPoint{0.1, -0.2, 0.3}, axis = (1.0 / std::sqrt(6.0)) * Vec3{1, 2, -1};
+  const Vec3 e1 = (1.0 / norm(cross(axis, {1, 0, 0}))) * cross(axis, {1, 0, 0}), e2 = cross(axis, e1);
+  int fast = 0, contacts = 0;
+  for (double sigma : {0.25, 0.5, 1.0, 1.5, 3.0, 4.0}) {
+    const double a = 1.0 / std::cbrt(sigma);  // r_eq = 1
+    const Shape s = makeShape(a, a, sigma * a, 2, 2);
+    for (double R : {12.5, 25.0}) {
+      for (int k = 0; k < 60; ++k) {
+        const double th = angle(rng), d = R - std::max(a, sigma * a) * (1.0 - depth(rng));
+        Pose p = randomPose(rng, 0.0);
+        p.centre = axisPoint + d * (std::cos(th) * e1 + std::sin(th) * e2) + along(rng) * axis;
+        Diagnostics diag;
+        const WallContact quick = contactInsideCylinder(s, withQuadric(s, p), axisPoint, axis, R, SolverSettings{}, diag);
+        const WallContact sampled = contactInsideCylinder(withPath(s, ShapePath::GENERAL), p, axisPoint, axis, R,
+                                                          SolverSettings{}, diag);
+        const Vec3 offset = p.centre - axisPoint;
+        const Mat3 W = withQuadric(s, p).inverseQuadric;
+        double direction[2];
+        const bool quickPath = detail::farthestDirectionOfEllipse(dot(e1, W * e1), dot(e1, W * e2), dot(e2, W * e2),
+                                                                  dot(offset, e1), dot(offset, e2), direction);
+        if (R == 25.0) fast += quickPath;
+        ASSERT_EQ(quick.status, sampled.status) << "sigma " << sigma << " case " << k;
+        EXPECT_NEAR(quick.overlap, sampled.overlap, 1e-12 * R) << "sigma " << sigma << " case " << k;
+        EXPECT_NEAR(norm(quick.normal - sampled.normal), 0.0, 1e-9) << "sigma " << sigma << " case " << k;
+        EXPECT_NEAR(norm(quick.particlePoint - sampled.particlePoint), 0.0, 1e-9) << "sigma " << sigma << " case " << k;
+        if (quick.status != ContactStatus::CONTACT) continue;
+        ++contacts;
+        EXPECT_NEAR(quick.effectiveRadius, sampled.effectiveRadius, 1e-8 * sampled.effectiveRadius)
+            << "sigma " << sigma << " case " << k;
+      }
+    }
+  }
+  EXPECT_EQ(fast, 6 * 60);  // in a drum 50 r_eq across (the repro's) every shape takes the fast path
+  EXPECT_GT(contacts, 120);  // of 720 cases
+}
+
+TEST(CylinderWall, ALongParticleNearTheAxisIsSampled) {
+  // Near the axis the reach can have two maxima (a centred rod: both tips); the ellipse bound does not
+  // hold there, so the fast path declines and the sampled path decides.
+  const double q11 = 1.0, q12 = 0.0, q22 = 0.04;  // a projected rod of semi-axes 1 and 0.2
+  double direction[2] = {7.0, 7.0};
+  EXPECT_FALSE(detail::farthestDirectionOfEllipse(q11, q12, q22, 0.0, 0.0, direction));
+  EXPECT_FALSE(detail::farthestDirectionOfEllipse(q11, q12, q22, 0.0, 5.0, direction));  // needs rho > 0.8 + 5
+  EXPECT_EQ(direction[0], 7.0);
+  ASSERT_TRUE(detail::farthestDirectionOfEllipse(q11, q12, q22, 0.0, 6.0, direction));
+  EXPECT_NEAR(direction[0], 0.0, 1e-15);  // by symmetry: straight out along p
+  EXPECT_NEAR(direction[1], 1.0, 1e-15);
 }
 
 TEST(PreScreen, LastSeparatingAxisFirstGivesTheSameVerdict) {

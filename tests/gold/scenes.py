@@ -42,7 +42,9 @@ TOLERANCES = {
     "angular": (1e-6, 1e-7),  # rad/s
     "force": (1e-6, 1e-9),  # N
 }
-# the drum's dumps carry 6 significant digits
+# the drum's dumps carry 6 significant digits; its fill is chaotic (E changed by 1e-13 relative moves a
+# particle by 1 mm), so the drum guards a build's digits and moves with any change of round-off: such a
+# change is judged by the pair and wall scenes, which hold it to their tolerances
 DRUM_TOLERANCES = {**TOLERANCES, "position": (2e-5, 1e-9), "velocity": (1e-3, 1e-5), "angular": (1e-2, 1e-3)}
 QUANTITY = {
     "x": "position",

@@ -79,12 +79,87 @@ inline WallContact contactWithPlane(const Shape& shape, const Pose& pose, const 
   return detail::wallContactAt(shape, pose, deepest, -planeNormal, -dot(deepest - planePoint, planeNormal), 0.0, settings);
 }
 
+namespace detail {
+
+// The radial direction in which an ellipsoid reaches farthest from the axis, without sampling or
+// trigonometry. In the plane normal to the axis the particle projects onto the ellipse of support
+// function h(u) = sqrt(u^T Q u), Q = (q11, q12, q22) the inverse quadric W restricted to the plane's basis
+// (e1, e2), semi-axes alpha >= beta; its centre is p = (p1, p2) from the axis, rho = |p|. The reach is
+// f(theta) = p . u(theta) + h(u(theta)), theta measured from p's direction.
+//   - Where the maximum lies: f(theta) <= rho cos(theta) + alpha and f(0) >= rho + beta, so
+//     cos(theta*) >= 1 - (alpha - beta) / rho = cos(halfWidth).
+//   - Why it is the only one there: f'' = -p . u + r_c - h, r_c <= alpha^2 / beta the ellipse's radius of
+//     curvature, so f'' < 0 on |theta| <= halfWidth when rho cos(halfWidth) > alpha^2 / beta, that is
+//     rho > alpha - beta + alpha^2 / beta. Then f' falls through zero once there.
+// The root of f' is found in phi = tan(theta), u = (p/rho + phi t) / sqrt(1 + phi^2) with t = p/rho turned
+// by 90 degrees (no sin or cos), by Newton safeguarded by bisection, to 1e-15 rad as the sampled path. Returns false, and leaves `direction`, when the bound does not hold (a particle
+// near the axis, or long for its distance from it): the caller samples.
+inline bool farthestDirectionOfEllipse(double q11, double q12, double q22, double p1, double p2, double (&direction)[2]) {
+  const double rho = std::sqrt(p1 * p1 + p2 * p2);
+  const double major2 = 0.5 * (q11 + q22) + std::sqrt(0.25 * (q11 - q22) * (q11 - q22) + q12 * q12);
+  const double minor2 = (q11 * q22 - q12 * q12) / major2;  // det / major2: no cancellation
+  if (!(major2 > 0.0 && minor2 > 0.0)) return false;
+  const double alpha = std::sqrt(major2), beta = std::sqrt(minor2);
+  if (!(rho > alpha - beta + major2 / beta)) return false;  // also false for a NaN
+  const double cosHalfWidth = 1.0 - (alpha - beta) / rho;
+  const double r1 = p1 / rho, r2 = p2 / rho, t1 = -r2, t2 = r1;  // radial and tangential at theta = 0
+  double hi = std::sqrt(1.0 - cosHalfWidth * cosHalfWidth) / cosHalfWidth, lo = -hi, phi = 0.0;
+  double c = r1, s = r2;  // u(phi)
+  for (int k = 0; k < 100; ++k) {
+    const double inv = 1.0 / std::sqrt(1.0 + phi * phi);
+    c = (r1 + phi * t1) * inv;
+    s = (r2 + phi * t2) * inv;
+    const double Qu1 = q11 * c + q12 * s, Qu2 = q12 * c + q22 * s;
+    const double uQu = c * Qu1 + s * Qu2, tQu = c * Qu2 - s * Qu1, tQt = q11 * s * s - 2.0 * q12 * s * c + q22 * c * c;
+    const double h = std::sqrt(uQu);
+    const double slope = c * p2 - s * p1 + tQu / h;  // df/dtheta
+    const double bend = -(c * p1 + s * p2) + (tQt - uQu) / h - tQu * tQu / (h * h * h);  // d2f/dtheta2 < 0
+    const double step = -slope / (bend * inv * inv);  // Newton on the slope, d(slope)/dphi = bend dtheta/dphi < 0
+    if (std::fabs(step) * inv * inv <= 1e-15) break;  // converged to 1e-15 rad
+    (slope > 0.0 ? lo : hi) = phi;
+    phi = phi + step > lo && phi + step < hi ? phi + step : 0.5 * (lo + hi);
+    if ((hi - lo) * inv * inv <= 1e-15) break;
+  }
+  direction[0] = c;
+  direction[1] = s;
+  return true;
+}
+
+// The angle of that direction for any convex shape: the best of 16 samples of f over the circle, then the root of f'
+// in the bracket around it; a bracket without a sign change (two maxima within one sample interval)
+// is sampled finer, up to 4 times, each counted in diag.wallFallbacks.
+template <class Reach, class Slope>
+double farthestAngleSampled(Reach reach, Slope reachSlope, double start, Diagnostics& diag) {
+  double best = start;
+  double window = 3.14159265358979323846;  // half-width of the sampled interval
+  const int samples = 16;
+  for (int refinement = 0; refinement < 4; ++refinement) {
+    const double spacing = 2.0 * window / samples;
+    double bestReach = -std::numeric_limits<double>::infinity(), centre = best;
+    for (int k = 0; k < samples; ++k) {
+      const double th = centre - window + k * spacing;
+      const double f = reach(th);
+      if (f > bestReach) { bestReach = f; best = th; }
+    }
+    const double lo = best - spacing, hi = best + spacing;
+    const double slopeLo = reachSlope(lo), slopeHi = reachSlope(hi);
+    if (slopeLo >= 0.0 && slopeHi <= 0.0) return bracketedRoot(reachSlope, lo, hi, slopeLo, slopeHi, 1e-15);
+    ++diag.wallFallbacks;
+    window = spacing;
+  }
+  return best;
+}
+
+}  // namespace detail
+
 // Inside of a cylinder (drum) of radius R about the line axisPoint + s axisDirection (unit). The
 // particle point farthest from the axis maximises, over radial unit vectors u(theta),
 //     f(theta) = u . (c - axisPoint) + support_u = u . (X*(theta) - axisPoint),
 // X*(theta) the support point in u; overlap = max f - R, normal = u. By the envelope theorem
-// f'(theta) = u'(theta) . (X*(theta) - axisPoint), whose root is found in a bracket around the best
-// of 16 samples. The wall's mean curvature is -1/(2R) (principal curvatures 1/R and 0, concave).
+// f'(theta) = u'(theta) . (X*(theta) - axisPoint). Spheres and ellipsoids take the maximum from their
+// projected ellipse where it is provably the only one near the centre's direction
+// (detail::farthestDirectionOfEllipse), other shapes and the remaining cases by sampling. The wall's mean
+// curvature is -1/(2R) (principal curvatures 1/R and 0, concave).
 inline WallContact contactInsideCylinder(const Shape& shape, const Pose& pose, const Vec3& axisPoint,
                                          const Vec3& axisDirection, double radius, const SolverSettings& settings,
                                          Diagnostics& diag) {
@@ -99,28 +174,21 @@ inline WallContact contactInsideCylinder(const Shape& shape, const Pose& pose, c
   auto reachSlope = [&](double th) { return dot(tangential(th), supportAt(th) - axisPoint); };
 
   const Vec3 offset = pose.centre - axisPoint;
-  double best = std::atan2(dot(offset, e2), dot(offset, e1));
-  double window = 3.14159265358979323846;  // half-width of the sampled interval
-  const int samples = 16;
-  for (int refinement = 0; refinement < 4; ++refinement) {
-    const double spacing = 2.0 * window / samples;
-    double bestReach = -std::numeric_limits<double>::infinity(), centre = best;
-    for (int k = 0; k < samples; ++k) {
-      const double th = centre - window + k * spacing;
-      const double f = reach(th);
-      if (f > bestReach) { bestReach = f; best = th; }
-    }
-    const double lo = best - spacing, hi = best + spacing;
-    const double slopeLo = reachSlope(lo), slopeHi = reachSlope(hi);
-    if (slopeLo >= 0.0 && slopeHi <= 0.0) {
-      best = detail::bracketedRoot(reachSlope, lo, hi, slopeLo, slopeHi, 1e-15);
-      break;
-    }
-    ++diag.wallFallbacks;  // two maxima in one sample interval: sample that interval finer
-    window = spacing;
+  const double p1 = dot(offset, e1), p2 = dot(offset, e2);
+  double inPlane[2];
+  bool found = false;
+  if (shape.path != ShapePath::GENERAL) {
+    const Mat3 W = usesQuadric(shape, pose) ? pose.inverseQuadric : withQuadric(shape, pose).inverseQuadric;
+    const Vec3 We1 = W * e1, We2 = W * e2;
+    found = detail::farthestDirectionOfEllipse(dot(e1, We1), dot(e1, We2), dot(e2, We2), p1, p2, inPlane);
   }
-  const Vec3 u = radial(best);
-  const Vec3 deepest = supportAt(best);
+  if (!found) {
+    const double best = detail::farthestAngleSampled(reach, reachSlope, std::atan2(p2, p1), diag);
+    inPlane[0] = std::cos(best);
+    inPlane[1] = std::sin(best);
+  }
+  const Vec3 u = inPlane[0] * e1 + inPlane[1] * e2;
+  const Vec3 deepest = supportPoint(shape, pose, u);
   WallContact r = detail::wallContactAt(shape, pose, deepest, u, dot(u, deepest - axisPoint) - radius, -0.5 / radius, settings);
   r.wallRadius = radius;
   r.wallAxis = e;
