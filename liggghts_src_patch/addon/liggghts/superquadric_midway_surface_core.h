@@ -31,7 +31,7 @@ namespace ContactModels
   {
   protected:
     SqmidwaySurfaceCore(LAMMPS * lmp, IContactHistorySetup * hsetup, ContactModelBase * cmb) :
-        SurfaceModelBase(lmp, hsetup, cmb), others_offset(-1), history_end(-1),
+        SurfaceModelBase(lmp, hsetup, cmb), own_begin(-1), own_end(-1), history_end(-1),
         wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL), warned_failure(false), cache(&own_cache),
         curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true),
         separationCulling(true), reffIsCurvature(false), potentialExponentRatio(0.0)
@@ -42,8 +42,17 @@ namespace ContactModels
         cache = &avec->particleCache();
     }
 
-    int others_offset;  // history values [others_offset, history_end) belong to the other models
+    // This model's history values are [own_begin, own_end) of a contact's [0, history_end); the other
+    // models' values are the rest, wherever LIGGGHTS placed them.
+    int own_begin, own_end;
     int history_end;
+    // A contact that has ended: the other models' history (e.g. the tangential spring) restarts from zero,
+    // what their surfacesClose does for spheres, which LIGGGHTS never calls for superquadrics.
+    void clearOtherModelsHistory(double * hist) const
+    {
+      for (int k = 0; k < own_begin; ++k) hist[k] = 0.0;
+      for (int k = own_end; k < history_end; ++k) hist[k] = 0.0;
+    }
     bool wallModel;     // the model of a fix wall/gran (else of pair gran)
     sqmidway::SolverSettings solver;
     sqmidway::Diagnostics diag;

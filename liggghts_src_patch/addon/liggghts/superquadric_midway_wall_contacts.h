@@ -86,8 +86,7 @@ namespace ContactModels
       sidata.deltan = 0.0;
       sidata.curvature = ContactCurvature();
       sidata.curvature.reff = sidata.curvature.radius_i = sidata.radi;
-      if (double * const hist = sidata.contact_history)
-        for (int k = others_offset; k < history_end; ++k) hist[k] = 0.0;
+      if (sidata.contact_history) clearOtherModelsHistory(sidata.contact_history);
     }
 
     // Primitive wall (fix wall/gran calls checkSurfaceIntersect with is_wall, patches/0003): the exact

@@ -125,7 +125,10 @@ namespace ContactModels
         for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
           hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
       }
-      others_offset = wallModel ? warm_offset + WARM_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
+      own_begin = warm_offset;
+      own_end = wallModel ? warm_offset + WARM_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
+      if (!wallModel && certificate_offset != warm_offset + WARM_VALUES)
+        error->one(FLERR, "surface superquadric/midway: its history values are not contiguous");
       cmb->capabilities.surface_resolves_primitive_walls = true;
       cmb->capabilities.surface_supplies_curvature = true;
     }
@@ -311,15 +314,12 @@ namespace ContactModels
                                       sqmidway::unitQuaternion(atom->quaternion[b]), extentA, extentB);
     }
 
-    // A pair that does not touch: what surfacesClose does for spheres, which LIGGGHTS never calls for
-    // superquadrics. The other models' history (e.g. the tangential spring) restarts from zero, and
-    // the contact flag is cleared so that the pair's history is dropped at the next neighbour-list
-    // build. Stock surface superquadric does neither: a stale tangential spring returns when a pair
-    // touches again.
+    // A pair that does not touch: the other models' history restarts from zero, and the contact flag is
+    // cleared so that the pair's history is dropped at the next neighbour-list build. Stock surface
+    // superquadric does neither: a stale tangential spring returns when a pair touches again.
     void separated(SurfacesIntersectData & sidata)
     {
-      if (sidata.contact_history)
-        for (int k = others_offset; k < history_end; ++k) sidata.contact_history[k] = 0.0;
+      if (sidata.contact_history) clearOtherModelsHistory(sidata.contact_history);
       if (sidata.contact_flags) *sidata.contact_flags = 0;
     }
 
