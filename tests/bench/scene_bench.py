@@ -14,7 +14,9 @@ Comm / Other breakdown):
   drum_D100_L20_shell.stl), E = 10 MPa so that the preparation stays short. Per model and sigma
   a bed is filled and settled once (untimed, cached under build/bench/scene_drum/); each timed run
   restarts from it and rotates the drum for --rotate seconds at 30 rpm.
-Models: `sphere` (stock atom_style sphere, sigma 1 only), `stock` (stock superquadric) and `addon`.
+Models: `sphere` (stock atom_style sphere, sigma 1 only), `sphere_addon` (the add-on's laws on
+atom_style sphere, sigma 1 only: with `addon` at sigma 1.5, the ellipsoid-over-sphere ratio),
+`stock` (stock superquadric) and `addon`.
 `--baseline PATH` adds add-on runs with another LIGGGHTS build, labelled e.g. `addon baseline`.
 `--n 2 2.001` adds runs of the superquadric models with blockiness 2.001, labelled e.g. `addon n2.001`:
 a negligible change of shape that takes the add-on off its sphere and ellipsoid paths, so the
@@ -49,6 +51,8 @@ DRUM = dict(D=0.1, L=0.02, mesh=REPO / "meshes" / "drum_D100_L20_shell.stl", E=1
 TARGET_SPHERE_RATIO = 1.2  # add-on sigma 1 / stock atom_style sphere, at most
 TARGET_ELLIPSOID_RATIO = 0.5  # add-on / stock superquadric at sigma != 1, at most
 TARGET_SPEEDUP = 1.8  # np 1 -> np 2, at least, at 10,000 particles
+TARGET_ELLIPSOID_OVER_SPHERE = 3.0  # add-on sigma 1.5 / sphere_addon (the same laws on atom_style sphere), at most
+SPHERE_MODELS = ("sphere", "sphere_addon")  # atom_style sphere: sigma 1 and n 2 only
 SPEEDUP_TARGET_N = 10000
 
 
@@ -192,9 +196,14 @@ def verdict(value: float, target: float, at_most: bool) -> str:
 
 
 def report(table: pd.DataFrame, args) -> None:
-    cost = table.pivot_table(index=["repeat", "np", "sigma"], columns="model", values="us_per_particle_step")
+    # ratios within one wall: the model's label without its wall
+    table = table.assign(base=[m.replace(f" {w}", "") for m, w in zip(table.model, table.drum_wall, strict=True)])
+    cost = table.pivot_table(
+        index=["repeat", "np", "drum_wall", "sigma"], columns="base", values="us_per_particle_step"
+    )
     print(f"\nmedian ratios over {args.repeats} repeat(s), {args.scene}, N = {args.N} (CSV: {args.csv}):")
-    for (np_, sigma), group in cost.groupby(level=["np", "sigma"]):
+    for (np_, wall, sigma), group in cost.groupby(level=["np", "drum_wall", "sigma"]):
+        group = group.dropna(axis=1, how="all")  # the models run at this sigma
         parts = []
         if {"addon", "stock"} <= set(group.columns):
             ratio = statistics.median(group["addon"] / group["stock"])
@@ -212,7 +221,16 @@ def report(table: pd.DataFrame, args) -> None:
         for other in (c for c in group.columns if c.startswith("addon ") and "addon" in group.columns):
             parts.append(f"{other}/addon {statistics.median(group[other] / group['addon']):.2f}")
         if parts:
-            print(f"  np {np_} sigma {sigma:4.2f}: " + ", ".join(parts))
+            where = f" {wall}" if args.scene == "drum" else ""
+            print(f"  np {np_}{where} sigma {sigma:4.2f}: " + ", ".join(parts))
+    # ellipsoids against spheres under the same laws: add-on sigma 1.5 over sphere_addon, per repeat
+    key = ["repeat", "np", "drum_wall"]
+    spheres = table[table.base == "sphere_addon"].set_index(key).us_per_particle_step
+    ellipsoids = table[(table.base == "addon") & (table.sigma == 1.5)].set_index(key).us_per_particle_step
+    for (np_, wall), ratio in (ellipsoids / spheres).dropna().groupby(level=["np", "drum_wall"]):
+        where = f" {wall}" if args.scene == "drum" else ""
+        shown = verdict(statistics.median(ratio), TARGET_ELLIPSOID_OVER_SPHERE, True)
+        print(f"  np {np_}{where}: addon sigma 1.5 / sphere_addon {shown}")
     if len(args.np) > 1 and 1 in args.np:
         # per particle-step, since the ranks may insert a different number of particles
         wall = table.assign(wall=table.loop_s / (table.atoms * table.steps)).pivot_table(
@@ -325,7 +343,7 @@ def main() -> None:
         for w in walls
         for m in args.models
         for b in binaries
-        if (m != "sphere" or (s == 1.0 and n == 2.0)) and (b == LIGGGHTS or m == "addon")
+        if (m not in SPHERE_MODELS or (s == 1.0 and n == 2.0)) and (b == LIGGGHTS or m == "addon")
     ]
     rows = []
     for repeat in range(args.repeats):
