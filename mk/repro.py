@@ -22,7 +22,7 @@ import os
 import time
 from pathlib import Path
 
-from mk import cost, joblist, repro_cost_probe, repro_jobs, repro_plan, repro_report, slurm
+from mk import cost, joblist, repro_cost_probe, repro_jobs, repro_plan, repro_report, slurm, spec
 from mk.spec import REPO
 
 RESULTS = REPO / "results" / "repro"
@@ -42,11 +42,21 @@ def deadline(text: str | None) -> float:
     return when.timestamp()
 
 
-def fits(job, np_ranks: int, until: float, costs: dict | None = None) -> bool:
-    """The job's estimated wall time at np_ranks (costs: measured CPU per particle-step, as the plan's)
-    ends before `until` (a job list started later, on another machine, has none of this one's
-    checkpoints: a job cut off by the stop is lost)."""
-    wall = cost.estimated_cpu_s(job, costs) / (np_ranks * PARALLEL_EFFICIENCY)
+def remaining_cpu_s(job, job_dir: Path, costs: dict | None = None) -> float:
+    """The job's estimated CPU seconds (costs: measured CPU per particle-step, as the plan's) less the part
+    this machine has done: its settled bed, and its rotation up to the last checkpoint (a job paused
+    for a benchmark resumes from there)."""
+    total_s = spec.simulated_seconds(job)
+    done_s = repro_jobs.last_checkpoint_s(job_dir) if job_dir.is_dir() else 0.0
+    if ((joblist.bed_dir(job, job_dir) or job_dir) / "settled.restart").exists():
+        done_s += total_s - spec.rotation_s(spec.job_values(job))
+    return cost.estimated_cpu_s(job, costs) * max(0.0, 1.0 - done_s / total_s)
+
+
+def fits(job, job_dir: Path, np_ranks: int, until: float, costs: dict | None = None) -> bool:
+    """What is left of the job (remaining_cpu_s) ends before `until` at np_ranks (a job list started
+    later, on another machine, has none of this one's checkpoints: a job cut off by the stop is lost)."""
+    wall = remaining_cpu_s(job, job_dir, costs) / (np_ranks * PARALLEL_EFFICIENCY)
     return not math.isfinite(until) or time.time() + wall <= until
 
 
@@ -87,7 +97,7 @@ def main(argv=None) -> None:
             if (KEPT / job.name / "result.json").exists():
                 print(f"repro: {job.name}: kept, skipped")
                 return
-            if not fits(job, args.np, until, costs):
+            if not fits(job, RESULTS / job.name, args.np, until, costs):
                 print(f"repro: {job.name}: would not finish before --until, left for later", flush=True)
                 return
             joblist.run_job(
