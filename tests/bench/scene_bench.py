@@ -218,6 +218,9 @@ def report(table: pd.DataFrame, args) -> None:
                 )
             if "stock" in group.columns:
                 parts.append(f"stock/sphere {statistics.median(group['stock'] / group['sphere']):.2f}")
+        for blocky in (c for c in group.columns if c.startswith("addon n") and c.replace("addon", "stock", 1) in group):
+            ratio = statistics.median(group[blocky] / group[blocky.replace("addon", "stock", 1)])
+            parts.append(f"{blocky}/{blocky.replace('addon', 'stock', 1)} {ratio:.2f}")
         for other in (c for c in group.columns if c.startswith("addon ") and "addon" in group.columns):
             parts.append(f"{other}/addon {statistics.median(group[other] / group['addon']):.2f}")
         if parts:
