@@ -202,6 +202,7 @@ def report(table: pd.DataFrame, args) -> None:
         index=["repeat", "np", "drum_wall", "sigma"], columns="base", values="us_per_particle_step"
     )
     print(f"\nmedian ratios over {args.repeats} repeat(s), {args.scene}, N = {args.N} (CSV: {args.csv}):")
+    where = (lambda wall: f" {wall}") if args.scene == "drum" else (lambda wall: "")
     for (np_, wall, sigma), group in cost.groupby(level=["np", "drum_wall", "sigma"]):
         group = group.dropna(axis=1, how="all")  # the models run at this sigma
         parts = []
@@ -218,22 +219,21 @@ def report(table: pd.DataFrame, args) -> None:
                 )
             if "stock" in group.columns:
                 parts.append(f"stock/sphere {statistics.median(group['stock'] / group['sphere']):.2f}")
-        for blocky in (c for c in group.columns if c.startswith("addon n") and c.replace("addon", "stock", 1) in group):
-            ratio = statistics.median(group[blocky] / group[blocky.replace("addon", "stock", 1)])
-            parts.append(f"{blocky}/{blocky.replace('addon', 'stock', 1)} {ratio:.2f}")
+        for blocky in (c for c in group.columns if c.startswith("addon n")):
+            stock = blocky.replace("addon", "stock", 1)
+            if stock in group.columns:
+                parts.append(f"{blocky}/{stock} {statistics.median(group[blocky] / group[stock]):.2f}")
         for other in (c for c in group.columns if c.startswith("addon ") and "addon" in group.columns):
             parts.append(f"{other}/addon {statistics.median(group[other] / group['addon']):.2f}")
         if parts:
-            where = f" {wall}" if args.scene == "drum" else ""
-            print(f"  np {np_}{where} sigma {sigma:4.2f}: " + ", ".join(parts))
+            print(f"  np {np_}{where(wall)} sigma {sigma:4.2f}: " + ", ".join(parts))
     # ellipsoids against spheres under the same laws: add-on sigma 1.5 over sphere_addon, per repeat
     key = ["repeat", "np", "drum_wall"]
     spheres = table[table.base == "sphere_addon"].set_index(key).us_per_particle_step
     ellipsoids = table[(table.base == "addon") & (table.sigma == 1.5)].set_index(key).us_per_particle_step
     for (np_, wall), ratio in (ellipsoids / spheres).dropna().groupby(level=["np", "drum_wall"]):
-        where = f" {wall}" if args.scene == "drum" else ""
         shown = verdict(statistics.median(ratio), TARGET_ELLIPSOID_OVER_SPHERE, True)
-        print(f"  np {np_}{where}: addon sigma 1.5 / sphere_addon {shown}")
+        print(f"  np {np_}{where(wall)}: addon sigma 1.5 / sphere_addon {shown}")
     if len(args.np) > 1 and 1 in args.np:
         # per particle-step, since the ranks may insert a different number of particles
         wall = table.assign(wall=table.loop_s / (table.atoms * table.steps)).pivot_table(

@@ -92,8 +92,9 @@ namespace detail {
 //     curvature, so f'' < 0 on |theta| <= halfWidth when rho cos(halfWidth) > alpha^2 / beta, that is
 //     rho > alpha - beta + alpha^2 / beta. Then f' falls through zero once there.
 // The root of f' is found in phi = tan(theta), u = (p/rho + phi t) / sqrt(1 + phi^2) with t = p/rho turned
-// by 90 degrees (no sin or cos), by Newton safeguarded by bisection, to 1e-15 rad as the sampled path. Returns false, and leaves `direction`, when the bound does not hold (a particle
-// near the axis, or long for its distance from it): the caller samples.
+// by 90 degrees (no sin or cos), by Newton safeguarded by bisection, to 1e-15 rad as the sampled path.
+// Returns false, and leaves `direction`, when the bound does not hold (a particle near the axis, or long
+// for its distance from it): the caller samples.
 inline bool farthestDirectionOfEllipse(double q11, double q12, double q22, double p1, double p2, double (&direction)[2]) {
   const double rho = std::sqrt(p1 * p1 + p2 * p2);
   const double major2 = 0.5 * (q11 + q22) + std::sqrt(0.25 * (q11 - q22) * (q11 - q22) + q12 * q12);
