@@ -32,13 +32,22 @@ PARALLEL_EFFICIENCY = 0.9  # wall time at np ranks: CPU time / (np x this); np 2
 
 
 def deadline(text: str | None) -> float:
-    """--until as seconds since the epoch (an ISO time, or HH:MM today); infinity without one."""
+    """--until as seconds since the epoch: an ISO time, or HH:MM, the next time the clock shows it (a job
+    list started at 23:50 with --until 02:20 runs overnight); infinity without one."""
     if not text:
         return math.inf
     try:
-        when = datetime.datetime.fromisoformat(text)
+        return datetime.datetime.fromisoformat(text).timestamp()
     except ValueError:
-        when = datetime.datetime.combine(datetime.date.today(), datetime.time.fromisoformat(text))
+        pass
+    try:
+        clock = datetime.time.fromisoformat(text)
+    except ValueError:
+        raise SystemExit(f"repro: --until {text!r} is neither an ISO time nor HH:MM") from None
+    now = datetime.datetime.now()
+    when = datetime.datetime.combine(now.date(), clock)
+    if when <= now:
+        when += datetime.timedelta(days=1)
     return when.timestamp()
 
 

@@ -51,3 +51,19 @@ def test_until_admits_a_resumed_job_whose_whole_estimate_would_not_fit(job_dir):
     (folder / f"rotating.{round(8.0 / dt)}.restart").write_bytes(b"")  # 8 of its 10 s rotated
     assert repro.fits(job, folder, 2, until)
     assert repro.fits(job, folder, 2, float("inf"))
+
+
+def test_until_as_a_clock_time_is_the_next_time_the_clock_shows_it():
+    now = time.time()
+    for minutes_ahead in (1, 60 * 23):
+        clock = time.strftime("%H:%M", time.localtime(now + minutes_ahead * 60))
+        until = repro.deadline(clock)
+        assert now < until <= now + 24 * 3600
+        assert until == pytest.approx(now + minutes_ahead * 60, abs=61)
+
+
+def test_until_as_an_iso_time_is_taken_as_given_and_nonsense_is_refused():
+    assert repro.deadline("2026-12-24T02:20") == pytest.approx(time.mktime((2026, 12, 24, 2, 20, 0, 0, 0, -1)))
+    assert repro.deadline(None) == float("inf")
+    with pytest.raises(SystemExit, match="neither an ISO time nor HH:MM"):
+        repro.deadline("tomorrow")
