@@ -7,6 +7,7 @@
     python -m mk.repro run-one --index K --np 1   one job, by its index in `list`
     python -m mk.repro slurm -o repro.sbatch      the list as a Slurm array
     python -m mk.repro cost-probe --np 2          each planned shape's cost on one short rotation
+    python -m mk.repro window-check               the steady window against the paper's, from the dumps
     python -m mk.repro aggregate                  tables, verdicts and figures from docs/repro/runs alone
 
 Jobs run in results/repro/<job>/ (dumps and restarts, not tracked), their shared beds in
@@ -22,7 +23,7 @@ import os
 import time
 from pathlib import Path
 
-from mk import cost, joblist, repro_cost_probe, repro_jobs, repro_plan, repro_report, slurm, spec
+from mk import cost, joblist, repro_cost_probe, repro_jobs, repro_plan, repro_report, repro_window, slurm, spec
 from mk.spec import REPO
 
 RESULTS = REPO / "results" / "repro"
@@ -70,7 +71,9 @@ def fits(job, job_dir: Path, np_ranks: int, until: float, costs: dict | None = N
 
 
 def main(argv=None) -> None:
-    parser, subs = joblist.job_list_parser(__doc__, default_np=2, extra_commands=("plan", "slurm", "cost-probe"))
+    parser, subs = joblist.job_list_parser(
+        __doc__, default_np=2, extra_commands=("plan", "slurm", "cost-probe", "window-check")
+    )
     subs["plan"].add_argument("-o", "--output", help="also write the table as CSV here")
     subs["cost-probe"].add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     subs["run"].add_argument("--until", help="start only jobs estimated to finish before this time (ISO or HH:MM)")
@@ -126,6 +129,13 @@ def main(argv=None) -> None:
         binary, _ = repro_jobs.frozen_binary(RESULTS)
         joblist.stop_on_sigterm()
         repro_cost_probe.run(RESULTS, COST_PROBE, repro_plan.kept_table(KEPT), args.np, binary)
+    elif args.command == "window-check":
+        checked = repro_window.from_dumps(sorted(RESULTS.glob("drum_*")))
+        if checked.empty:
+            raise SystemExit(f"repro: no run in {RESULTS} has dumps that reach both windows' ends")
+        checked.to_csv(repro_window.WINDOW_CHECK, index=False, float_format="%.6g")
+        print(checked.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+        print(f"repro: wrote {os.path.relpath(repro_window.WINDOW_CHECK, REPO)}")
     elif args.command == "slurm":
         RESULTS.mkdir(parents=True, exist_ok=True)
         options = "--grid" + (f" --grid-E {args.grid_E:g}" if args.grid_E else "") if args.grid else ""

@@ -5,9 +5,10 @@ Mixing (lacey.csv): t80 and t90, the first times the Lacey index M reaches 0.8 a
 in the paper's convention (I0 = 0, If = 1) fitted over the job's own window [0, t90]; the integral time
 tau90 = int_0^t90 (1 - M) dt and the rate it implies, R_tau = TAU_ERF / tau90 (for an exact erf curve
 R_tau = R_m: int_0^(x90/R) (1 - erf(R t)) dt = TAU_ERF / R, x90 = erfinv(0.9)); each rate also per
-revolution of the drum. Energies (energy.csv): E_t and E_r averaged over 3-10 s of rotation. The bed
-(summary.json): C0, the dynamic angle of repose, the wall-slip ratio. Layers (velocity_field.csv): the
-paper's three (Fig. 9).
+revolution of the drum. Energies (energy.csv): E_t and E_r averaged over the steady window
+(repro_jobs.steady_window_s). The bed (summary.json): C0, and the dynamic angle of repose and the
+wall-slip ratio over the window the run was analysed with (steady_start_s, steady_end_s). Layers
+(velocity_field.csv, the same window): the paper's three (Fig. 9).
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ from scipy.integrate import trapezoid
 from scipy.special import erf, erfinv
 
 from mk import repro_jobs
-from postprocess.energy import PAPER_WINDOW_S
 from postprocess.mixing_rate import MixingRateFit, time_to_level
 from postprocess.run_info import read_run_info
 from postprocess.velocity import classify_layers, layer_shares
@@ -54,9 +54,10 @@ def mixing_metrics(lacey: pd.DataFrame, rpm: float) -> dict:
     return metrics
 
 
-def energy_means(energy: pd.DataFrame, window=PAPER_WINDOW_S) -> dict:
-    inside = energy[(energy["time"] >= window[0]) & (energy["time"] <= window[1])]
-    if inside.empty:
+def energy_means(energy: pd.DataFrame, window: tuple[float, float]) -> dict:
+    tolerance = 1e-9 * max(window[1], 1.0)  # step * dt is not exact in binary
+    inside = energy[(energy["time"] >= window[0] - tolerance) & (energy["time"] <= window[1] + tolerance)]
+    if inside.empty or energy["time"].max() < window[1] - tolerance:  # a run short of the window's end
         return dict(mean_translational_energy_J=math.nan, mean_rotational_energy_J=math.nan)
     return dict(
         mean_translational_energy_J=float(inside["translational"].mean()),
@@ -104,9 +105,12 @@ def job_metrics(folder: Path) -> dict:
         initial_packing_fraction=summary.get("initial_packing_fraction"),
         angle_of_repose_deg=summary.get("sliding_layer_angle_deg"),
         wall_slip_ratio=summary.get("wall_slip_ratio"),
+        steady_start_s=summary["energy_window_s"][0],
+        steady_end_s=summary["energy_window_s"][1],
     )
     row.update(mixing_metrics(pd.read_csv(folder / "lacey.csv"), row["rpm"]))
-    row.update(energy_means(pd.read_csv(folder / "energy.csv")))
+    window = repro_jobs.steady_window_s(row["rpm"], row["rotation_s"])
+    row.update(energy_means(pd.read_csv(folder / "energy.csv"), window))
     field = folder / "velocity_field.csv"
     if field.exists():
         shares = paper_layer_shares(pd.read_csv(field), row["rpm"], 0.5 * row["D"])

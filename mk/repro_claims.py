@@ -120,7 +120,7 @@ def claims() -> list[Claim]:
             "E_t of spheroids is higher than of spheres",
             "mean_translational_energy_J",
             shape_terms,
-            contrast_text="mean log E_t of σ 0.5, 0.75, 1.5, 3 − log E_t of spheres, 3-10 s, 30 rpm",
+            contrast_text="mean log E_t of σ 0.5, 0.75, 1.5, 3 − log E_t of spheres, from 1.5 rev, 30 rpm",
         ),
         Claim(
             "rotational_energy_lower_for_spheroids",
@@ -130,7 +130,7 @@ def claims() -> list[Claim]:
             "mean_rotational_energy_J",
             shape_terms,
             sign=-1,
-            contrast_text="mean log E_r of σ 0.5, 0.75, 1.5, 3 − log E_r of spheres, 3-10 s, 30 rpm",
+            contrast_text="mean log E_r of σ 0.5, 0.75, 1.5, 3 − log E_r of spheres, from 1.5 rev, 30 rpm",
         ),
         Claim(
             "translational_energy_rises_with_rpm",

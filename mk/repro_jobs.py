@@ -4,9 +4,10 @@ each rotates, and the small outputs every finished job keeps in the repository.
 The drum is the paper's scaled by half (D = 100 mm, L = 20 mm, N = 1000: the same fill level, r_eq and
 materials). Each of the paper's speeds runs at the rpm that gives its Froude number w^2 R / g in our
 drum, and keeps the paper's rpm as its label. A point's beds (one per insertion seed) are filled and
-settled once and rotated at every rpm (`bed`); the first job of a bed makes it. Jobs rotate at least
-MIN_ROTATION_S and on, EXTEND_S at a time, until the Lacey index has reached REACHED (the end of the fit
-window [0, t90]), at most MAX_ROTATION_S.
+settled once and rotated at every rpm (`bed`); the first job of a bed makes it. Jobs rotate
+MIN_REVOLUTIONS and on, EXTEND_S at a time, until the Lacey index has reached REACHED (the end of the fit
+window [0, t90]), at most MAX_ROTATION_S. The energies, the angle of repose and the velocity layers are
+averaged over the steady window, from STEADY_START_REVOLUTIONS to the end of the rotation.
 """
 
 from __future__ import annotations
@@ -41,7 +42,10 @@ PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
 # insertion seeds, all prime: the decks' default and the ablation's replicates', then primes near them (not 49979687,
 # the particle distribution's own seed in lib/fill.in)
 SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 15485867, 67867979, 86028157, 15485917)
-MIN_ROTATION_S = 10.0  # the paper averages its kinetic energies over 3-10 s
+# the paper averages its energies over 3-10 s at 30 rpm: revolutions 1.5 to 5. Ours start there too and last at
+# least 2 revolutions (docs/reproduction.md, "The steady window")
+STEADY_START_REVOLUTIONS = 1.5
+MIN_REVOLUTIONS = 3.5
 EXTEND_S = 2.5
 MAX_ROTATION_S = 30.0
 REACHED = 0.9
@@ -71,7 +75,7 @@ def drum_job(sigma: float, paper_rpm: float, E: float, replicate: int, paper_dia
         E=E,
         sigma=sigma,
         rpm=round(rpm, 6),
-        revolutions=round(MIN_ROTATION_S * rpm / 60, 6),
+        revolutions=MIN_REVOLUTIONS,
         model="sphere_addon" if sigma == 1.0 else "addon",
         drum_wall="primitive",
         fill_time=1.0,
@@ -147,7 +151,7 @@ def last_checkpoint_s(job_dir: Path) -> float:
 
 
 def run_until_reached(job: Job, job_dir: Path) -> Job | None:
-    """joblist.run_job's lengthen hook: the job to run next (its own MIN_ROTATION_S first, then EXTEND_S
+    """joblist.run_job's lengthen hook: the job to run next (its own MIN_REVOLUTIONS first, then EXTEND_S
     more at a time) until the Lacey index has reached REACHED or the rotation MAX_ROTATION_S; None once
     it has run long enough."""
     finished = (job_dir / "result.json").exists()
@@ -234,6 +238,11 @@ def keep(job: Job, job_dir: Path, kept_root: Path) -> Path:
 # ---------------------------------------------------------------- the analysis of a finished job
 
 
+def steady_window_s(rpm: float, rotation_s: float) -> tuple[float, float]:
+    """The steady window in s of a rotation of rotation_s at rpm: STEADY_START_REVOLUTIONS to the end."""
+    return STEADY_START_REVOLUTIONS * 60 / rpm, rotation_s
+
+
 def paper_rpm(job: Job) -> float:
     """The paper's rpm a Froude-matched job stands for (its label)."""
     return round(float(job.variables["rpm"]) / math.sqrt(PAPER_D / D), 6)
@@ -257,8 +266,9 @@ def analyse(job: Job, job_dir: Path, wall_time: float, build: str = "") -> dict:
         t0=0.0,
         drum_radius=radius,
     )
-    summary = write_demo_report(frames, job_dir, run)
-    steady = steady_frames(frames, info["dt"], 0.0, summary["energy_window_s"])  # 3-10 s, or its fallback
+    last = frames[-1].step * info["dt"]
+    summary = write_demo_report(frames, job_dir, run, steady_window=steady_window_s(run.rpm, last))
+    steady = steady_frames(frames, info["dt"], 0.0, summary["energy_window_s"])
     field = VelocityField(steady, float(v["rpm"]), radius, cell=2 * float(info["r_eq"])).run().results
     field.cells.to_csv(job_dir / "velocity_field.csv", index=False, float_format="%.6g")
     bed_info = joblist.bed_dir(job, job_dir) / "bed_info.json" if job.bed else job_dir / "bed_info.json"

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import repro_analysis, repro_claims, repro_figures, repro_plan, verdicts
+from mk import repro_analysis, repro_claims, repro_figures, repro_plan, repro_window, verdicts
 
 
 def markdown(table: pd.DataFrame, formats: dict | None = None) -> str:
@@ -134,9 +134,26 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
             " the rotation's loop time × ranks over its particle-steps; `docs/repro/cost_probe.csv`):\n\n"
             + markdown(probes, {"cpu_per_particle_step_s": g3, "E": g3, "loop_s": g3})
         )
+    found["window"] = window_text(table, kept)
     found["plan"] = plan_text(kept, table, decided)
     found["figures"] = "\n".join(f"![{path.stem}](repro/{path.name})" for path in figures) or "No figure yet."
     return found
+
+
+def window_text(table: pd.DataFrame, kept: Path) -> str:
+    """The steady window's check: the energies of every kept run that reaches both windows' ends, then the
+    dump-based quantities of `window-check` (docs/repro/window_check.csv), if measured."""
+    energies = repro_window.energies(table, kept)
+    formats = {c: g3 for c in energies.columns if c != "runs"}
+    text = "No kept run reaches both windows' ends." if energies.empty else markdown(energies, formats) + "\n"
+    if repro_window.WINDOW_CHECK.exists():
+        columns = ["run", "window", "start_s", "end_s", "frames", *repro_window.ENERGIES, "angle_of_repose_deg"]
+        columns += ["wall_slip_ratio", "flowing_layer_share", "static_layer_share", "sliding_layer_share"]
+        checked = pd.read_csv(repro_window.WINDOW_CHECK)[columns]
+        text += "\nFrom the dumps (`python -m mk.repro window-check`, `docs/repro/window_check.csv`):\n\n" + markdown(
+            checked, {c: g3 for c in columns if c not in ("run", "window", "frames")}
+        )
+    return text
 
 
 def power_text(seeds: int, power: float) -> str:

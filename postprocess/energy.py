@@ -97,11 +97,18 @@ def steady_frames(frames: Sequence[Frame], dt: float, t0: float, window: Sequenc
     return chosen
 
 
-def steady_energy_means(energies: pd.DataFrame) -> dict[str, Any]:
-    """Mean energies over :func:`steady_window`, with the window and its rule (summary keys)."""
+def steady_energy_means(energies: pd.DataFrame, window: Sequence[float] | None = None) -> dict[str, Any]:
+    """Mean energies over :func:`steady_window`, or over ``window`` (start, end in s of rotation; rule
+    ``"given"``), which the run must reach, with the window and its rule (summary keys)."""
     if "time" not in energies.columns:
         raise ValueError("energies have no time column (give dt)")
-    start, end, rule = steady_window(float(energies["time"].max()))
+    last = float(energies["time"].max())
+    if window is None:
+        start, end, rule = steady_window(last)
+    else:
+        start, end, rule = float(window[0]), float(window[1]), "given"
+        if not 0 <= start < end or last < end - 1e-9 * max(end, 1.0):
+            raise ValueError(f"steady window {start:g}-{end:g} s: the run's last frame is at {last:g} s of rotation")
     means = mean_over_window(energies, start, end)
     return {
         "mean_translational_energy_J": float(means["translational"]),

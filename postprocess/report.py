@@ -93,13 +93,16 @@ def write_demo_report(
     min_per_cell: int = 1,
     fit_window: float | None = None,
     bootstrap_samples: int = BOOTSTRAP_SAMPLES,
+    steady_window: Sequence[float] | None = None,
 ) -> dict:
     """Write lacey.csv, snapshots.png, energy.csv, energy.png, lacey.png, sliding_layer.csv (with a drum
     radius) and summary.json to ``out``.
 
     The files are written in that order; if the mixing-rate fit fails, the
     ValueError comes after the first three exist (for inspection).
-    ``fit_window``: s of rotation fitted (default: all).
+    ``fit_window``: s of rotation fitted (default: all). ``steady_window``: (start, end) in s of rotation
+    over which the energies, the wall slip and the sliding layer are averaged (default: the paper's
+    3-10 s, or its fallback; energy.steady_window).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -137,7 +140,7 @@ def write_demo_report(
         free_fit=free_fit,
     )
 
-    energy_means = steady_energy_means(energies[energies["time"] >= 0.0])
+    energy_means = steady_energy_means(energies[energies["time"] >= 0.0], steady_window)
     summary = {
         "model": run.model,
         "particles": len(frames[-1]),

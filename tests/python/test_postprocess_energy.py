@@ -173,14 +173,20 @@ def test_steady_window_is_the_papers_where_the_run_is_long_enough(last, expected
     assert steady_window(last) == expected
 
 
-def test_steady_means_and_frames_use_the_stated_window():
-    # v = t (m = 2): E_t = t², frames every 0.5 s up to 6 s -> fallback 3-6 s, mean of t² over 3, 3.5, ..., 6
+def ramp_frames():
+    """v = t (m = 2): E_t = t², frames every 0.5 s up to 6 s at dt 0.01."""
     frames = []
     for step in range(0, 601, 50):
         frame = ellipsoid_frame((1, 0, 0, 0), (0.0, 0.0, 0.0))
         frame.step = step
         frame.atoms[["vx", "vz"]] = [step * 0.01, 0.0]
         frames.append(frame)
+    return frames
+
+
+def test_steady_means_and_frames_use_the_stated_window():
+    # the fallback 3-6 s: the mean of t² over 3, 3.5, ..., 6
+    frames = ramp_frames()
     energies = KineticEnergy(frames, dt=0.01).run().results
     means = steady_energy_means(energies)
     assert means["energy_window_s"] == [3.0, 6.0] and means["energy_window_rule"] == "fallback"
@@ -188,3 +194,15 @@ def test_steady_means_and_frames_use_the_stated_window():
     assert [frame.step for frame in steady_frames(frames, 0.01, 0.0, (3.0, 6.0))] == list(range(300, 601, 50))
     with pytest.raises(ValueError, match="no frame after the start of rotation"):
         steady_window(0.0)
+
+
+def test_a_given_steady_window_is_used_as_given_and_must_be_reached():
+    # a given 2-5 s window averages t² over 2, 2.5, ..., 5
+    energies = KineticEnergy(ramp_frames(), dt=0.01).run().results
+    means = steady_energy_means(energies, (2.0, 5.0))
+    assert means["energy_window_s"] == [2.0, 5.0] and means["energy_window_rule"] == "given"
+    assert means["mean_translational_energy_J"] == pytest.approx(np.mean(np.arange(2.0, 5.01, 0.5) ** 2), rel=1e-12)
+    with pytest.raises(ValueError, match="steady window 2-7 s: the run's last frame is at 6 s"):
+        steady_energy_means(energies, (2.0, 7.0))
+    with pytest.raises(ValueError, match="steady window 5-2 s"):
+        steady_energy_means(energies, (5.0, 2.0))

@@ -112,6 +112,17 @@ def test_a_job_rotates_its_minimum_then_on_until_the_lacey_index_reaches_0_9(cur
     assert repro_jobs.run_until_reached(job, tmp_path) is None, "at most MAX_ROTATION_S"
 
 
+def test_a_job_rotates_three_and_a_half_revolutions_and_its_steady_window_runs_from_one_and_a_half_to_the_end(
+    curve, tmp_path
+):
+    job = repro_jobs.drum_job(1.5, 30, 2e7, 1)
+    rpm = job.variables["rpm"]
+    assert spec.rotation_s(job.variables) == pytest.approx(3.5 * 60 / rpm) == pytest.approx(4.95, abs=0.005)
+    curve["curve"] = rising(4.95, 0.3)  # M = 0.9 at 3 s: the 3.5 revolutions are enough
+    assert repro_jobs.run_until_reached(job, tmp_path) is None
+    assert repro_jobs.steady_window_s(rpm, 7.45) == pytest.approx((1.5 * 60 / rpm, 7.45))
+
+
 def test_a_finished_job_keeps_its_small_outputs_and_its_beds_record(tmp_path):
     job = repro_jobs.drum_job(1.0, 30, 5e6, 1)
     job_dir, bed = tmp_path / "run" / job.name, tmp_path / "run" / job.bed
