@@ -1,6 +1,6 @@
 """Where the loop time of the periodic drum goes: `perf record` of the timed rotation stage, grouped.
 
-    .venv/bin/python tests/bench/profile_drum.py [--model addon|stock] [--sigma 3] [--rotate 0.05]
+    .venv/bin/python tests/bench/profile_drum.py [--model addon|stock] [--sigma 3] [--n 2] [--rotate 0.05]
                                                  [--binary build/liggghts] [--csv PATH]
 
 Runs the scene of tests/bench/scene_bench.py (drum, N = 500, dt = 0.2 t_Rayleigh, 30 rpm, np 1) from its
@@ -98,7 +98,7 @@ def group_of(symbol: str) -> str:
 
 
 def profile(args) -> pd.DataFrame:
-    bed = scene_bench.prepared_drum(args.model, args.sigma, 2.0, args.drum_wall, args, args.binary)
+    bed = scene_bench.prepared_drum(args.model, args.sigma, args.n, args.drum_wall, args, args.binary)
     with tempfile.TemporaryDirectory() as scratch:
         data = Path(scratch) / "perf.data"
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -120,7 +120,7 @@ def profile(args) -> pd.DataFrame:
             str(Path(scratch) / "log.liggghts"),
         ]
         variables = dict(
-            scene_bench.rotation_variables(args.model, args.sigma, 2, args.drum_wall, bed, scratch, args),
+            scene_bench.rotation_variables(args.model, args.sigma, args.n, args.drum_wall, bed, scratch, args),
             root=scene_bench.REPO,
             thermo_every=100000,
         )
@@ -169,6 +169,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--model", default="addon")
     parser.add_argument("--sigma", type=float, default=3.0)
+    parser.add_argument("--n", type=float, default=2.0, help="blockiness (n1 = n2)")
     parser.add_argument("--N", type=int, default=500)
     parser.add_argument(
         "--drum-wall", choices=["mesh", "primitive"], default="mesh", help="the STL shell or the analytic cylinder"
@@ -183,7 +184,7 @@ def main() -> None:
     args = parser.parse_args()
     args.binary = args.binary.resolve()
     grouped, symbols = profile(args)
-    print(f"{args.model} sigma {args.sigma:g}, {args.binary}: share of the samples of the LIGGGHTS process")
+    print(f"{args.model} sigma {args.sigma:g} n {args.n:g}, {args.binary}: share of the LIGGGHTS process's samples")
     for _, row in grouped.iterrows():
         print(f"  {row['percent']:5.1f} %  {row['group']}")
     print(f"heaviest {args.top} symbols:")

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 using namespace sqtest;
@@ -155,6 +156,80 @@ TEST(MeanCurvature, EllipsoidCurvatureGradientMatchesFiniteDifferences) {
       const double fd = (meanCurvatureBody(s, x + e) - meanCurvatureBody(s, x - e)) / (2 * h);
       EXPECT_NEAR(analytic[d], fd, 1e-6 * (1.0 + std::fabs(fd))) << "shape " << k << " component " << d;
     }
+  }
+}
+
+TEST(MeanCurvature, BlockyCurvatureGradientInClosedFormEqualsCentralDifferences) {
+  // One blockiness n = n1 = n2 >= 3: the closed form (detail::equalBlockinessCurvatureGradient) against
+  // the central differences it replaces, at surface points (some near edges and corners, where K varies
+  // fastest) and off the surface (scaled level sets). The differences' own error (truncation h^2 K''',
+  // round-off eps K / h) sets the tolerance; the largest difference is printed.
+  // Richardson's extrapolation of differences at steps h and h / 10 cancels the h^2 term; that checks
+  // the closed form two orders tighter than the differences themselves can.
+  const auto differencesAtStep = [](const Shape& s, const Vec3& x, double h) {
+    Vec3 g;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 up = x, down = x;
+      up[k] += h;
+      down[k] -= h;
+      g[k] = (meanCurvatureBody(s, up) - meanCurvatureBody(s, down)) / (2.0 * h);
+    }
+    return g;
+  };
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
+  const double blockiness[] = {3.0, 4.0, 5.5, 6.0, 8.0, 10.0};
+  double worst = 0.0, worstExtrapolated = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    const double n = blockiness[k % 6];
+    const Shape s = makeShape(axis(rng), axis(rng), axis(rng), n, n);
+    ASSERT_EQ(s.path, ShapePath::GENERAL);
+    const Vec3 dir{u(rng), u(rng), u(rng)};
+    const Vec3 x = (k % 3 == 0 ? 1.0 : scale(rng)) * supportPointBody(s, dir);
+    const Vec3 closed = meanCurvatureGradientBody(s, x);
+    const Vec3 differences = detail::meanCurvatureGradientByDifferences(s, x);
+    const double typical = norm(differences) + std::fabs(meanCurvatureBody(s, x)) / s.volumeEquivalentRadius;
+    ASSERT_TRUE(isFinite(closed)) << "n " << n << " shape " << k;
+    EXPECT_NEAR(norm(closed - differences), 0.0, 1e-5 * typical) << "n " << n << " shape " << k;
+    worst = std::max(worst, norm(closed - differences) / typical);
+    const double h = 1e-4 * s.volumeEquivalentRadius;
+    const Vec3 extrapolated = (1.0 / 99.0) * (100.0 * differencesAtStep(s, x, 0.1 * h) - differencesAtStep(s, x, h));
+    EXPECT_NEAR(norm(closed - extrapolated), 0.0, 1e-9 * typical) << "n " << n << " shape " << k;
+    worstExtrapolated = std::max(worstExtrapolated, norm(closed - extrapolated) / typical);
+  }
+  std::printf("blocky curvature gradient: closed form vs central differences, largest relative difference %.2e"
+              " (%.2e against their Richardson extrapolation)\n",
+              worst, worstExtrapolated);
+  // A face centre, an edge and a corner direction of a cube n = 4, and points on its symmetry planes.
+  const Shape cube = makeShape(1.0, 1.0, 1.0, 4.0, 4.0);
+  for (const Vec3& dir : {Vec3{0, 0, 1}, Vec3{1, 1, 0}, Vec3{1, 1, 1}, Vec3{1, 0.3, 0}}) {
+    const Vec3 x = supportPointBody(cube, dir);
+    const Vec3 closed = meanCurvatureGradientBody(cube, x);
+    EXPECT_NEAR(norm(closed - detail::meanCurvatureGradientByDifferences(cube, x)), 0.0, 1e-6);
+  }
+}
+
+TEST(MeanCurvature, BlockyClosedFormAtBlockinessTwoIsTheEllipsoids) {
+  // Independent of the differences: at n = 2 the closed form of one blockiness must give the quadric's
+  // gradient, M dK/du (the ELLIPSOID path's formula), for the same semi-axes.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
+  for (int k = 0; k < 100; ++k) {
+    const Shape ellipsoid = makeShape(axis(rng), axis(rng), axis(rng), 2, 2);
+    const Vec3 x = scale(rng) * supportPointBody(ellipsoid, {u(rng), u(rng), u(rng)});
+    const Vec3 quadric = meanCurvatureGradientBody(ellipsoid, x);
+    const Vec3 closed = detail::equalBlockinessCurvatureGradient(withPath(ellipsoid, ShapePath::GENERAL), x);
+    EXPECT_NEAR(norm(closed - quadric), 0.0, 1e-12 * norm(quadric)) << "shape " << k;
+  }
+}
+
+TEST(MeanCurvature, UnequalOrLowBlockinessKeepsTheCentralDifferences) {
+  const Vec3 x = supportPointBody(makeShape(0.5, 0.7, 0.9, 4.0, 6.0), {0.3, -0.5, 0.8});
+  for (const Shape& s : {makeShape(0.5, 0.7, 0.9, 4.0, 6.0), makeShape(0.5, 0.7, 0.9, 2.5, 2.5)}) {
+    const Vec3 expected = detail::meanCurvatureGradientByDifferences(s, x), got = meanCurvatureGradientBody(s, x);
+    EXPECT_EQ(got.x, expected.x);
+    EXPECT_EQ(got.y, expected.y);
+    EXPECT_EQ(got.z, expected.z);
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "superquadric_midway_shape.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -126,17 +127,10 @@ inline double meanCurvature(const Shape& shape, const Pose& pose, const Vec3& X)
   return meanCurvatureBody(shape, toBody(pose, X));
 }
 
-// Gradient of the mean curvature in the body frame. Spheres and ellipsoids in closed form: their level
-// sets are those of x^T M x, M = diag(a^-2, b^-2, c^-2), so grad K = M dK/du at u = M x. General shapes
-// by central differences (they need third derivatives of the gauge otherwise); the step is far above
-// round-off and far below the size.
-inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
-  if (shape.path != ShapePath::GENERAL) {
-    const Vec3 m{1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)};
-    const Vec3 u{m.x * x.x, m.y * x.y, m.z * x.z}, mTimesU{m.x * u.x, m.y * u.y, m.z * u.z};
-    const Vec3 dKdu = detail::quadricMeanCurvatureSlope(m.x + m.y + m.z, u, mTimesU);
-    return {m.x * dKdu.x, m.y * dKdu.y, m.z * dKdu.z};
-  }
+namespace detail {
+// The body-frame gradient of the mean curvature by central differences of meanCurvatureBody, for any
+// shape; the step is far above round-off and far below the size.
+inline Vec3 meanCurvatureGradientByDifferences(const Shape& shape, const Vec3& x) {
   const double h = 1e-5 * shape.volumeEquivalentRadius;
   Vec3 g;
   for (int k = 0; k < 3; ++k) {
@@ -145,6 +139,54 @@ inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
     g[k] = (meanCurvatureBody(shape, x + e) - meanCurvatureBody(shape, x - e)) / (2.0 * h);
   }
   return g;
+}
+
+// The same in closed form for one blockiness n = n1 = n2 >= 2. The gauge's level sets are those of
+// f = sum_k |x_k / a_k|^n, whose Hessian is diagonal and whose third derivatives are only d3f/dx_k^3.
+// With g, h_k and t_k the first, second and third derivatives of f / n along x_k,
+//   K = N / (2 |g|^3),  N = sum_k g_k^2 (tr h - h_k),
+//   dK/dx_m = (2 g_m h_m (tr h - h_m) + t_m (|g|^2 - g_m^2) - 3 N g_m h_m / |g|^2) / (2 |g|^3).
+// K is homogeneous of degree -1 in x and its gradient of degree -2, so it is evaluated at x / m,
+// m = max_k |x_k / a_k| (no power under- or overflows), and divided by m^2. For n < 3, t_k ~ |x_k|^(n-3) is unbounded
+// at x_k = 0 (so is the gradient), so the caller keeps n >= 3 (and n = 2, where t = 0).
+inline Vec3 equalBlockinessCurvatureGradient(const Shape& shape, const Vec3& x) {
+  const double n = shape.n1, axes[3] = {shape.a, shape.b, shape.c};
+  const double s[3] = {x.x / axes[0], x.y / axes[1], x.z / axes[2]};
+  const double m = std::max({std::fabs(s[0]), std::fabs(s[1]), std::fabs(s[2])});
+  if (!(m > 0.0)) return Vec3{};
+  double g[3], h[3], t[3];
+  for (int k = 0; k < 3; ++k) {
+    const double v = std::fabs(s[k]) / m, sign = s[k] > 0.0 ? 1.0 : (s[k] < 0.0 ? -1.0 : 0.0);
+    const double third = n == 2.0 ? 0.0 : (n == 3.0 ? 1.0 : (n == 4.0 ? v : power(v, n - 3.0)));  // v^(n-3)
+    const double second = n == 2.0 ? 1.0 : third * v, first = second * v;
+    const double a = axes[k];
+    g[k] = sign * first / a;
+    h[k] = (n - 1.0) * second / (a * a);
+    t[k] = (n - 1.0) * (n - 2.0) * sign * third / (a * a * a);
+  }
+  const double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2], traceH = h[0] + h[1] + h[2];
+  const double N = g[0] * g[0] * (traceH - h[0]) + g[1] * g[1] * (traceH - h[1]) + g[2] * g[2] * (traceH - h[2]);
+  const double scale = 1.0 / (2.0 * g2 * std::sqrt(g2) * m * m);  // and degree -2 back to x
+  Vec3 gradient;
+  for (int k = 0; k < 3; ++k)
+    gradient[k] = (2.0 * g[k] * h[k] * (traceH - h[k]) + t[k] * (g2 - g[k] * g[k]) - 3.0 * N * g[k] * h[k] / g2) * scale;
+  return gradient;
+}
+}  // namespace detail
+
+// Gradient of the mean curvature in the body frame. Spheres and ellipsoids in closed form: their level
+// sets are those of x^T M x, M = diag(a^-2, b^-2, c^-2), so grad K = M dK/du at u = M x. One blockiness
+// n1 = n2 >= 3 in closed form too (detail::equalBlockinessCurvatureGradient); other shapes (n1 != n2,
+// or n < 3, where it needs the third derivatives of the nested gauge) by central differences.
+inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
+  if (shape.path != ShapePath::GENERAL) {
+    const Vec3 m{1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)};
+    const Vec3 u{m.x * x.x, m.y * x.y, m.z * x.z}, mTimesU{m.x * u.x, m.y * u.y, m.z * u.z};
+    const Vec3 dKdu = detail::quadricMeanCurvatureSlope(m.x + m.y + m.z, u, mTimesU);
+    return {m.x * dKdu.x, m.y * dKdu.y, m.z * dKdu.z};
+  }
+  if (shape.n1 == shape.n2 && shape.n1 >= 3.0) return detail::equalBlockinessCurvatureGradient(shape, x);
+  return detail::meanCurvatureGradientByDifferences(shape, x);
 }
 
 // Gradient of the mean curvature at the world point X, in the world frame.
