@@ -8,8 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include <algorithm>
 #include <random>
 #include <string>
@@ -319,7 +317,7 @@ TEST(ParticleCache, APassPreparesEachParticleOnceAndANewPassChecksAgain) {
 
 TEST(WholeBlockiness, PowersAndRootsByMultiplicationAgreeWithStdPow) {
   // blockiness 2-10 in whole numbers takes multiplications and square / cube roots instead of std::pow;
-  // other exponents keep std::pow
+  // other exponents (and the support functions' dual exponents n/(n-1)) keep std::pow
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worstPower = 0.0, worstRoot = 0.0;
@@ -338,38 +336,6 @@ TEST(WholeBlockiness, PowersAndRootsByMultiplicationAgreeWithStdPow) {
   EXPECT_EQ(detail::wholeExponent(4.5), 0);
   EXPECT_EQ(detail::wholeExponent(4.0 / 3.0), 0);
   EXPECT_EQ(detail::power(1.7, 4.5), std::pow(1.7, 4.5));
-}
-
-TEST(WholeBlockiness, DualExponentsOfBlockinessThreeAndFourAgreeWithStdPow) {
-  // the support function's exponents n/(n-1) for n = 3 and 4 (3/2 and 4/3) take a square or cube root; the
-  // duals of n = 6 and 8 keep std::pow. std::pow's 4/3 is rounded, so the two differ by |ln x| 7e-17 more.
-  std::mt19937 rng(33);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worstPower = 0.0, worstRoot = 0.0;
-  for (const double n : {3.0, 4.0}) {
-    const double p = n / (n - 1.0);  // as makeShape computes it
-    for (int k = 0; k < 2000; ++k) {
-      const double x = k == 0 ? 0.0 : (k % 2 ? unit(rng) : 1.0 + unit(rng));
-      const double fast = detail::power(x, p), slow = std::pow(x, p);
-      worstPower = std::max(worstPower, std::fabs(fast - slow) / std::max(slow, 1e-300));
-      const double y = 1.0 + unit(rng);
-      worstRoot = std::max(worstRoot, std::fabs(detail::root(y, p) - std::pow(y, 1.0 / p)) / std::pow(y, 1.0 / p));
-    }
-  }
-  std::printf("dual exponents 3/2 and 4/3 against std::pow: power within %.1e, root within %.1e\n", worstPower,
-              worstRoot);
-  EXPECT_LT(worstPower, 2e-15);
-  EXPECT_LT(worstRoot, 1e-15);
-  EXPECT_EQ(detail::power(0.3, 6.0 / 5.0), std::pow(0.3, 6.0 / 5.0));
-  // the support points of n = 3 and 4 against n + 1e-13, which takes std::pow throughout: to 1e-11 of the size
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (const double n : {3.0, 4.0}) {
-    const Shape fast = makeShape(0.4, 0.5, 0.7, n, n), slow = makeShape(0.4, 0.5, 0.7, n + 1e-13, n + 1e-13);
-    for (int k = 0; k < 500; ++k) {
-      const Vec3 d{u(rng), u(rng), u(rng)};
-      ASSERT_NEAR(norm(supportPointBody(fast, d) - supportPointBody(slow, d)), 0.0, 1e-11) << "n " << n;
-    }
-  }
 }
 
 TEST(WholeBlockiness, TheGaugeOfABlockyShapeMatchesThePowPathToRoundOff) {

@@ -146,20 +146,15 @@ namespace detail {
 // a nested norm needs where its inner argument is zero. At u = v = 0 the direction is undefined;
 // (1, 0) is used, which makes the nested ellipsoid Hessian exact on its axis.
 // x^p and x^(1/p) for x >= 0: by multiplication and square roots where p is a whole number from 2 to
-// 10 (blockiness 4, 6 and 8 are the usual ones), and by a square or cube root for 3/2 and 4/3, the
-// support function's dual exponents n / (n - 1) of blockiness 3 and 4; else std::pow. They agree with
-// std::pow to a few ulp (tests/cpp/test_fast_paths.cpp) at a fraction of its cost.
+// 10 (blockiness 4, 6 and 8 are the usual ones), else std::pow. They agree with std::pow to a few ulp
+// (tests/cpp/test_fast_paths.cpp) at a fraction of its cost.
 inline int wholeExponent(double p) {
   const int whole = static_cast<int>(p);
   return whole == p && whole >= 2 && whole <= 10 ? whole : 0;
 }
 inline double power(double x, double p) {
   const int whole = wholeExponent(p);
-  if (!whole) {
-    if (p == 1.5) return x * std::sqrt(x);
-    if (p == 4.0 / 3.0) return x * std::cbrt(x);
-    return std::pow(x, p);
-  }
+  if (!whole) return std::pow(x, p);
   const double x2 = x * x, x4 = x2 * x2;
   switch (whole) {
     case 2: return x2;
@@ -180,10 +175,7 @@ inline double root(double x, double p) {
     case 4: return std::sqrt(std::sqrt(x));
     case 6: return std::cbrt(std::sqrt(x));
     case 8: return std::sqrt(std::sqrt(std::sqrt(x)));
-    default:
-      if (p == 1.5) return std::cbrt(x * x);                  // x^(2/3)
-      if (p == 4.0 / 3.0) return std::sqrt(x * std::sqrt(x));  // x^(3/4)
-      return std::pow(x, 1.0 / p);
+    default: return std::pow(x, 1.0 / p);
   }
 }
 
