@@ -166,16 +166,6 @@ TEST(MeanCurvature, BlockyCurvatureGradientInClosedFormEqualsCentralDifferences)
   // round-off eps K / h) sets the tolerance; the largest difference is printed.
   // Richardson's extrapolation of differences at steps h and h / 10 cancels the h^2 term; that checks
   // the closed form two orders tighter than the differences themselves can.
-  const auto differencesAtStep = [](const Shape& s, const Vec3& x, double h) {
-    Vec3 g;
-    for (int k = 0; k < 3; ++k) {
-      Vec3 up = x, down = x;
-      up[k] += h;
-      down[k] -= h;
-      g[k] = (meanCurvatureBody(s, up) - meanCurvatureBody(s, down)) / (2.0 * h);
-    }
-    return g;
-  };
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
   const double blockiness[] = {3.0, 4.0, 5.5, 6.0, 8.0, 10.0};
@@ -192,8 +182,7 @@ TEST(MeanCurvature, BlockyCurvatureGradientInClosedFormEqualsCentralDifferences)
     ASSERT_TRUE(isFinite(closed)) << "n " << n << " shape " << k;
     EXPECT_NEAR(norm(closed - differences), 0.0, 1e-5 * typical) << "n " << n << " shape " << k;
     worst = std::max(worst, norm(closed - differences) / typical);
-    const double h = 1e-4 * s.volumeEquivalentRadius;
-    const Vec3 extrapolated = (1.0 / 99.0) * (100.0 * differencesAtStep(s, x, 0.1 * h) - differencesAtStep(s, x, h));
+    const Vec3 extrapolated = (1.0 / 99.0) * (100.0 * differences - detail::meanCurvatureGradientByDifferences(s, x, 1e-4));
     EXPECT_NEAR(norm(closed - extrapolated), 0.0, 1e-9 * typical) << "n " << n << " shape " << k;
     worstExtrapolated = std::max(worstExtrapolated, norm(closed - extrapolated) / typical);
   }

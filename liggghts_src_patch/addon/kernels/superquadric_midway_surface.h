@@ -129,9 +129,9 @@ inline double meanCurvature(const Shape& shape, const Pose& pose, const Vec3& X)
 
 namespace detail {
 // The body-frame gradient of the mean curvature by central differences of meanCurvatureBody, for any
-// shape; the step is far above round-off and far below the size.
-inline Vec3 meanCurvatureGradientByDifferences(const Shape& shape, const Vec3& x) {
-  const double h = 1e-5 * shape.volumeEquivalentRadius;
+// shape; the step (relativeStep r_vol) is far above round-off and far below the size.
+inline Vec3 meanCurvatureGradientByDifferences(const Shape& shape, const Vec3& x, double relativeStep = 1e-5) {
+  const double h = relativeStep * shape.volumeEquivalentRadius;
   Vec3 g;
   for (int k = 0; k < 3; ++k) {
     Vec3 e;
