@@ -22,6 +22,8 @@ atom_style sphere, sigma 1 only: with `addon` at sigma 1.5, the ellipsoid-over-s
 a negligible change of shape that takes the add-on off its sphere and ellipsoid paths, so the
 ratio to `addon` is what those fast paths save. `--drum-wall mesh primitive` likewise adds drum runs
 against the analytic cylinder (`drum_wall primitive`), labelled e.g. `addon primitive`.
+`--grids "* 1 1"` adds drum runs at np > 1 on another processor grid than the deck's (`procs`,
+default 1 1 *: slabs along the axis), labelled e.g. `addon grid *x1x1`.
 The runs of one repeat are interleaved, so that a slow spell on this shared machine hits all
 models alike; ratios are taken per repeat and their median printed, with the targets of the
 tracker issue. The chart (the CSV's name with .png) shows the cost per particle-step of every run,
@@ -113,11 +115,15 @@ def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: P
     return out
 
 
-def rotation_variables(model: str, sigma: float, n: float, wall: str, bed: Path, out: str, args) -> dict:
+def rotation_variables(
+    model: str, sigma: float, n: float, wall: str, bed: Path, out: str, args, grid: str | None = None
+) -> dict:
     """The deck variables of the timed stage: --rotate seconds of rotation from the settled bed in `bed`,
-    writing to `out`; the rotation is one dump interval long, so its only dumps are its ends."""
+    writing to `out`, on processor grid `grid` (None: the deck's); the rotation is one dump interval long,
+    so its only dumps are its ends."""
     return dict(
         DRUM,
+        **({"procs": grid} if grid else {}),
         model=model,
         sigma=sigma,
         n=n,
@@ -133,7 +139,15 @@ def rotation_variables(model: str, sigma: float, n: float, wall: str, bed: Path,
 
 
 def run_scene(
-    scene: str, model: str, sigma: float, n: float, wall: str, np_: int, args, binary: Path = LIGGGHTS
+    scene: str,
+    model: str,
+    sigma: float,
+    n: float,
+    wall: str,
+    np_: int,
+    args,
+    binary: Path = LIGGGHTS,
+    grid: str | None = None,
 ) -> dict:
     with tempfile.TemporaryDirectory() as scratch:
         if scene == "packing":
@@ -158,7 +172,11 @@ def run_scene(
         else:
             bed = prepared_drum(model, sigma, n, wall, args, binary)
             stdout = run_deck(
-                "in.drum_periodic", rotation_variables(model, sigma, n, wall, bed, scratch, args), np_, scratch, binary
+                "in.drum_periodic",
+                rotation_variables(model, sigma, n, wall, bed, scratch, args, grid),
+                np_,
+                scratch,
+                binary,
             )
     loops = LOOP.findall(stdout)
     if not loops:
@@ -172,6 +190,7 @@ def run_scene(
         + (f" n{n:g}" if n != 2 else "")
         + (f" {wall}" if wall != "mesh" else "")
         + (" baseline" if binary != LIGGGHTS else "")
+        + (f" grid {grid.replace(' ', 'x')}" if grid else "")
     )
     row = dict(
         scene=scene,
@@ -180,6 +199,7 @@ def run_scene(
         n=n,
         drum_wall=wall,
         np=np_,
+        procs=grid or "deck",
         atoms=int(atoms),
         steps=int(steps),
         loop_s=float(seconds),
@@ -304,6 +324,12 @@ def main() -> None:
         default=[2.0],
         help="blockiness of the superquadric models (2: spheroids; 2.001 leaves the fast paths)",
     )
+    parser.add_argument(
+        "--grids",
+        nargs="+",
+        default=[],
+        help='drum, np > 1: also run on these processor grids (e.g. "* 1 1"), beside the deck\'s',
+    )
     parser.add_argument("--dt-fraction", type=float, default=0.1, help="dt / Rayleigh time, every stage")
     parser.add_argument("--fill", type=float, default=None, help="fill time (s); packing 0.15, drum 0.4")
     parser.add_argument(
@@ -338,20 +364,22 @@ def main() -> None:
 
     walls = args.drum_wall if args.scene == "drum" else ["mesh"]
     binaries = [LIGGGHTS] + ([args.baseline.resolve()] if args.baseline else [])
+    grids = [None] + (args.grids if args.scene == "drum" else [])
     jobs = [
-        (m, s, n, w, p, b)
+        (m, s, n, w, p, b, g)
         for p in args.np
         for s in args.sigma
         for n in args.n
         for w in walls
         for m in args.models
         for b in binaries
-        if (m not in SPHERE_MODELS or (s == 1.0 and n == 2.0)) and (b == LIGGGHTS or m == "addon")
+        for g in grids
+        if (m not in SPHERE_MODELS or (s == 1.0 and n == 2.0)) and (b == LIGGGHTS or m == "addon") and (p > 1 or not g)
     ]
     rows = []
     for repeat in range(args.repeats):
-        for model, sigma, n, wall, np_, binary in jobs:
-            row = run_scene(args.scene, model, sigma, n, wall, np_, args, binary)
+        for model, sigma, n, wall, np_, binary, grid in jobs:
+            row = run_scene(args.scene, model, sigma, n, wall, np_, args, binary, grid)
             row["repeat"] = repeat
             rows.append(row)
             print(

@@ -96,9 +96,9 @@ def test_drum_resumes_from_the_filled_bed(liggghts, tmp_path):
     assert len(read_last_frame(sorted(out.glob("dump.*.txt"))[-1])) == 40
 
 
-def test_resumed_drum_splits_the_bed_by_vertical_planes(liggghts, tmp_path):
-    """A bed settled on 1 rank and resumed on 2 keeps the deck's processor grid (procs = * 1 1),
-    not LIGGGHTS's own choice, a horizontal plane that put a settled bed on one rank."""
+def test_resumed_drum_splits_the_bed_along_the_axis(liggghts, tmp_path):
+    """A bed settled on 1 rank and resumed on 2 keeps the deck's processor grid (procs = 1 1 *, slabs
+    along the drum's axis), not LIGGGHTS's own choice, a horizontal plane that put a settled bed on one rank."""
     out = tmp_path / "out"
     liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, model="stock", **TINY_DRUM, **sigma_for("stock"))
     resumed = liggghts(
@@ -111,7 +111,7 @@ def test_resumed_drum_splits_the_bed_by_vertical_planes(liggghts, tmp_path):
         **TINY_DRUM,
         **sigma_for("stock"),
     )
-    assert re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", resumed.stdout) == [("2", "1", "1")]
+    assert re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", resumed.stdout) == [("1", "1", "2")]
 
 
 def checkpoint_step(path):
