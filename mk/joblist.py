@@ -184,6 +184,14 @@ def rotate_runs(log: Path) -> list[tuple[float, int]]:
     ]
 
 
+def processor_grid(log: Path) -> str | None:
+    """The MPI processor grid of the last LIGGGHTS run in a log, as "PxQxR" (a drum's `procs`); None
+    without a log or a grid line."""
+    text = log.read_text() if log.exists() else ""
+    grids = re.findall(r"^\s*(\d+) by (\d+) by (\d+) MPI processor grid", text, re.M)
+    return "x".join(grids[-1]) if grids else None
+
+
 # ---------------------------------------------------------------- CPU time
 
 

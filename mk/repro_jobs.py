@@ -285,6 +285,7 @@ def analyse(job: Job, job_dir: Path, wall_time: float, build: str = "") -> dict:
         bed=job.bed,
         settle=json.loads(bed_info.read_text()) if bed_info.exists() else None,
         build=build,
+        processor_grid=joblist.processor_grid(job_dir / "log.liggghts"),
         wall_time_s=wall_time,
         rotation_s=float(summary["revolutions"]) * 60 / float(v["rpm"]),
         steady_frames=len(steady),

@@ -313,3 +313,15 @@ def test_a_job_with_a_shared_bed_makes_it_first_then_rotates_it(tmp_path):
     rotation = joblist.deck_command(job, job_dir, 1)
     values = {rotation[k + 1]: rotation[k + 2] for k, word in enumerate(rotation) if word == "-var"}
     assert values["bed"] == str(bed) and values["out"] == str(job_dir) and values["start"] == "rotate"
+
+
+def test_the_processor_grid_is_that_of_the_logs_last_run(tmp_path):
+    log = tmp_path / "log.liggghts"
+    log.write_text(
+        "  2 by 1 by 1 MPI processor grid\nWARNING: Restart file used different 3d processor grid\n"
+        "  1 by 1 by 2 MPI processor grid\nLoop time of 1 on 2 procs for 10 steps with 40 atoms\n"
+    )
+    assert joblist.processor_grid(log) == "1x1x2"
+    log.write_text("no grid line\n")
+    assert joblist.processor_grid(log) is None
+    assert joblist.processor_grid(tmp_path / "missing.log") is None
