@@ -155,3 +155,141 @@ TEST(Mesh, BarycentricWeightsInterpolateARigidVelocityExactly) {
   }
   EXPECT_TRUE(std::isnan(barycentricWeights(a, a, b, a + 2.0 * (b - a)).x));  // degenerate (collinear)
 }
+
+namespace {
+
+// Least G over 20001 points of the segment p q (independent of the solve).
+double sampledLeastG(const Shape& s, const Pose& pose, const Vec3& p, const Vec3& q) {
+  double best = 1e300;
+  for (int k = 0; k <= 20000; ++k)
+    best = std::min(best, evaluateShapeFunction(s, pose, p + (k / 20000.0) * (q - p), false).value);
+  return best;
+}
+
+// A triangle in the plane z = 0 with a corner at the origin and edges along x and y.
+const Vec3 kTriangle[3] = {{0.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, {0.0, 2.0, 0.0}};
+const Vec3 kUp{0.0, 0.0, 1.0};
+
+}  // namespace
+
+TEST(Mesh, DeepestPointOfAnEdgeMatchesDenseSampling) {
+  // Ellipsoids by the quadric's vertex and (pose without the quadric) by safeguarded Newton, blocky and
+  // unequal-blockiness shapes by Newton; segments crossing the particle, grazing it and missing it.
+  const Shape shapes[] = {makeShape(0.3, 0.5, 0.9, 2, 2), makeShape(0.4, 0.4, 0.4, 4, 4), makeShape(0.2, 0.5, 0.3, 8, 8),
+                          makeShape(0.5, 0.3, 0.6, 3, 6)};
+  const Vec3 ends[][2] = {{{-1.0, 0.1, 0.2}, {1.0, -0.1, 0.1}}, {{-0.8, 0.45, 0.0}, {0.9, 0.5, 0.3}},
+                          {{0.3, -1.0, 0.7}, {0.2, 1.2, -0.4}}, {{0.05, 0.02, 0.1}, {0.6, 0.6, 0.6}},
+                          {{0.5, 0.5, -2.0}, {0.5, 0.5, 2.0}}};
+  for (const Shape& s : shapes)
+    for (const bool quadric : {false, true}) {
+      const Pose bare = poseFromAxisAngle({0.01, -0.02, 0.03}, {1, 2, -1}, 0.8);
+      const Pose pose = quadric ? withQuadric(s, bare) : bare;
+      for (const auto& e : ends) {
+        const SegmentPoint r = deepestPointOfSegment(s, pose, e[0], e[1]);
+        const double sampled = sampledLeastG(s, pose, e[0], e[1]);
+        EXPECT_LE(r.value, sampled + 1e-12);  // at least as deep as the best sample (round-off of the sqrt)
+        EXPECT_NEAR(r.value, sampled, 1e-6);   // and no deeper than sampling's resolution allows
+        EXPECT_NEAR(r.value, evaluateShapeFunction(s, pose, r.point, false).value, 1e-15);
+        EXPECT_GE(r.t, 0.0);
+        EXPECT_LE(r.t, 1.0);
+      }
+    }
+}
+
+TEST(Mesh, SphereOverATriangleEdgeTouchesTheEdgeWithRadiusMinusDistance) {
+  // Centre beyond the edge along x (y < 0), below the plane's reach: the foot of the deepest point lies
+  // outside the triangle, and the edge line at distance h from the centre cuts R - h into the sphere.
+  const double R = 0.5;
+  const Shape sphere = makeShape(R, R, R, 2, 2);
+  const Vec3 centre{1.0, -0.3, 0.2};
+  const double h = std::sqrt(0.3 * 0.3 + 0.2 * 0.2);
+  for (const bool quadric : {false, true}) {
+    const Pose pose = quadric ? withQuadric(sphere, unrotated(centre)) : unrotated(centre);
+    const TriangleContact c = contactWithTriangle(sphere, pose, kTriangle, kUp, SolverSettings{});
+    ASSERT_EQ(c.feature, TriangleFeature::EDGE);
+    EXPECT_EQ(c.index, 0);
+    ASSERT_EQ(c.wall.status, ContactStatus::CONTACT);
+    EXPECT_NEAR(c.wall.overlap, R - h, 1e-12);
+    const Vec3 towardsEdge = (1.0 / h) * Vec3{0.0, 0.3, -0.2};
+    EXPECT_NEAR(norm(c.wall.normal - towardsEdge), 0.0, 1e-12);
+  }
+}
+
+TEST(Mesh, SphereOverATriangleCornerTouchesTheCornerWithRadiusMinusDistance) {
+  const double R = 0.5;
+  const Shape sphere = makeShape(R, R, R, 2, 2);
+  const Vec3 centre{-0.2, -0.25, 0.15};
+  const TriangleContact c = contactWithTriangle(sphere, withQuadric(sphere, unrotated(centre)), kTriangle, kUp,
+                                                SolverSettings{});
+  ASSERT_EQ(c.feature, TriangleFeature::CORNER);
+  EXPECT_EQ(c.index, 0);
+  EXPECT_NEAR(c.wall.overlap, R - norm(centre), 1e-12);
+  EXPECT_NEAR(norm(c.wall.normal + (1.0 / norm(centre)) * centre), 0.0, 1e-12);
+}
+
+TEST(Mesh, ParticleCrossingThePlaneBesideTheTriangleDoesNotTouchIt) {
+  // Centre 0.45 beyond the x edge at height 0.1: the sphere crosses the plane but no edge point is inside it.
+  const Shape sphere = makeShape(0.3, 0.3, 0.3, 2, 2);
+  const TriangleContact c = contactWithTriangle(sphere, unrotated({1.0, -0.45, 0.1}), kTriangle, kUp, SolverSettings{});
+  EXPECT_EQ(c.feature, TriangleFeature::NONE);
+  EXPECT_EQ(c.wall.status, ContactStatus::NO_CONTACT);
+  EXPECT_EQ(c.wall.overlap, 0.0);
+}
+
+TEST(Mesh, TiltedSpheroidOverTheFaceHasThePlaneContact) {
+  const Shape s = makeShape(0.2, 0.2, 0.4, 2, 2);
+  const Pose pose = withQuadric(s, poseFromAxisAngle({0.5, 0.6, 0.3}, {1, 1, 0}, 0.6));
+  const TriangleContact c = contactWithTriangle(s, pose, kTriangle, kUp, SolverSettings{});
+  const WallContact plane = contactWithPlane(s, pose, kTriangle[0], kUp, SolverSettings{});
+  ASSERT_EQ(c.feature, TriangleFeature::FACE);
+  EXPECT_EQ(c.wall.overlap, plane.overlap);
+  EXPECT_GT(c.wall.overlap, 0.0);
+}
+
+TEST(Mesh, BlockyParticleOverAnEdgeIsPushedAwayFromTheEdgeLine) {
+  // A rounded cube astride the x edge: the contact plane holds the edge (its normal is normal to it), and
+  // the overlap is the cube's reach beyond that plane, checked against dense surface sampling.
+  const Shape cube = makeShape(0.3, 0.3, 0.3, 6, 6);
+  const Pose pose = poseFromAxisAngle({1.0, -0.2, 0.22}, {1, 0.2, 0.4}, 0.5);
+  const TriangleContact c = contactWithTriangle(cube, pose, kTriangle, kUp, SolverSettings{});
+  ASSERT_EQ(c.feature, TriangleFeature::EDGE);
+  EXPECT_NEAR(c.wall.normal.x, 0.0, 1e-12);
+  double reach = -1e300;  // largest (X - edge point) . normal over the surface
+  const int n = 300;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double th = kPi * i / n, ph = kPi * j / n;
+      const Vec3 dir{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+      const Vec3 X = toWorld(pose, (1.0 / evaluateGaugeBody(cube, dir, false).value) * dir);
+      reach = std::max(reach, dot(X - c.wall.particlePoint, c.wall.normal));
+    }
+  EXPECT_NEAR(reach, 0.0, 2e-4);  // the deepest point is the support point: nothing reaches beyond it
+  const Vec3 foot = c.wall.particlePoint - c.wall.overlap * c.wall.normal;  // on the contact plane
+  EXPECT_NEAR(dot(foot - kTriangle[0], c.wall.normal), 0.0, 1e-12);  // which holds the edge line y = z = 0
+  EXPECT_GT(c.wall.overlap, 0.0);
+}
+
+TEST(Mesh, FaceContactGoesOnAcrossAnInactiveEdge) {
+  // The sphere of the edge test with that edge shared by a coplanar or concave neighbour (inactive): the
+  // contact is the face's, R - height below the plane, not the edge's.
+  const double R = 0.5;
+  const Shape sphere = makeShape(R, R, R, 2, 2);
+  TriangleFeatures active;
+  active.edge[0] = false;
+  const TriangleContact c = contactWithTriangle(sphere, withQuadric(sphere, unrotated({1.0, -0.3, 0.2})), kTriangle, kUp,
+                                                SolverSettings{}, active);
+  ASSERT_EQ(c.feature, TriangleFeature::FACE);
+  EXPECT_NEAR(c.wall.overlap, R - 0.2, 1e-14);
+  EXPECT_NEAR(norm(c.wall.normal + kUp), 0.0, 1e-15);
+}
+
+TEST(Mesh, ShallowContactStraddlingAnEdgeIsTheFaces) {
+  // 1e-4 below the plane (less than 1e-3 of a), the centre beyond the x edge by 0.005: the edge cuts into the
+  // sphere, and the contact is the face's, as LIGGGHTS's own detection has it (a crease of a fine shell).
+  const double R = 0.5;
+  const Shape sphere = makeShape(R, R, R, 2, 2);
+  const TriangleContact c =
+      contactWithTriangle(sphere, withQuadric(sphere, unrotated({1.0, -0.005, R - 1e-4})), kTriangle, kUp, SolverSettings{});
+  ASSERT_EQ(c.feature, TriangleFeature::FACE);
+  EXPECT_NEAR(c.wall.overlap, 1e-4, 1e-14);
+}

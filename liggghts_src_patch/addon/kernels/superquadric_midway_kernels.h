@@ -24,6 +24,7 @@
 #include "superquadric_midway_walls.h"
 #include "superquadric_midway_wall_gradient.h"
 #include "superquadric_midway_mesh_patches.h"
+#include "superquadric_midway_triangle.h"
 #include "superquadric_midway_hertz.h"
 
 #endif  // SUPERQUADRIC_MIDWAY_KERNELS_H

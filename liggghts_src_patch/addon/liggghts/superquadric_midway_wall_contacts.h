@@ -1,19 +1,19 @@
 /* ----------------------------------------------------------------------
    The wall adapter of `surface superquadric/midway`: primitive planes and
    cylinders (fix wall/gran hands them over, patches/0003 and 0010) and mesh
-   triangles (fix wall/gran detects, this re-solves exactly), each contact
-   solved by the engine-free kernels (sqmidway::contactWithPlane,
-   sqmidway::contactInsideCylinder, superquadric_midway_mesh_patches.h,
+   triangles (fix wall/gran hands over each triangle within the bounding
+   sphere, patches/0011), each contact solved by the engine-free kernels
+   (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder,
+   sqmidway::contactWithTriangle, superquadric_midway_mesh_patches.h,
    superquadric_midway_wall_gradient.h). GPL v2 or later, like LIGGGHTS.
 
    sidata fields
-     reads : i, radi, contact_history, primitive_wall_type,
-             primitive_wall_param, primitive_wall_omega; meshes: en,
-             contact_point, mesh, j (the triangle)
-     writes: is_non_spherical, deltan, en, delta (primitive walls),
-             contact_point, curvature (reff, radius_i, radius_j = 0, the
-             gradient), reff, v_j (the wall's velocity at the contact point);
-             a skipped mesh contact: the other models' history values = 0
+     reads : i, radi, primitive_wall_type, primitive_wall_param,
+             primitive_wall_omega; meshes: mesh, j (the triangle),
+             contact_point
+     writes: is_non_spherical, deltan, en, delta, contact_point, curvature
+             (reff, radius_i, radius_j = 0, the gradient), reff, v_j (the
+             wall's velocity at the contact point)
 ------------------------------------------------------------------------- */
 
 #ifndef SUPERQUADRIC_MIDWAY_WALL_CONTACTS_H_
@@ -23,6 +23,7 @@
 #include "primitive_wall_definitions.h"
 #include "tri_mesh.h"
 #include "superquadric_midway_mesh_patches.h"
+#include "superquadric_midway_triangle.h"
 #include "superquadric_midway_wall_gradient.h"
 #include <cmath>
 #include <cstdio>
@@ -79,16 +80,6 @@ namespace ContactModels
       return contact;
     }
 
-    // A mesh triangle whose contact is counted elsewhere (or not at all): no force, and the other models'
-    // history of this particle-triangle contact restarts from zero.
-    void skipMeshContact(SurfacesIntersectData & sidata)
-    {
-      sidata.deltan = 0.0;
-      sidata.curvature = ContactCurvature();
-      sidata.curvature.reff = sidata.curvature.radius_i = sidata.radi;
-      if (sidata.contact_history) clearOtherModelsHistory(sidata.contact_history);
-    }
-
     // Primitive wall (fix wall/gran calls checkSurfaceIntersect with is_wall, patches/0003): the exact
     // contact with the plane, or with the inside of the cylinder, of sidata.primitive_wall_type/param.
     // Writes deltan, en, delta and contact_point (see publishWallContact); false if there is no contact.
@@ -125,10 +116,16 @@ namespace ContactModels
         w = sqmidway::contactInsideCylinder(shape, pose, axisPoint, direction, radius, solver, diag);
       } else
         error->one(FLERR, "surface superquadric/midway: unknown primitive wall type");
-      if (!publishWallContact(sidata, w, shape, pose)) return false;
-      const sqmidway::Vec3 en = -w.normal;  // into the particle
+      return publishWallContact(sidata, w, shape, pose) && publishWallNormal(sidata, w, x);
+    }
+
+    // en (into the particle) and delta (centre minus contact point, along en), from which fix wall/gran's
+    // compute_force takes en again. True.
+    static bool publishWallNormal(SurfacesIntersectData & sidata, const sqmidway::WallContact & w, const sqmidway::Vec3 & x)
+    {
+      const sqmidway::Vec3 en = -w.normal;
       put(en, sidata.en);
-      put(dot(x - w.contactPoint, en) * en, sidata.delta);  // fix wall/gran's compute_force takes en from it
+      put(dot(x - w.contactPoint, en) * en, sidata.delta);
       return true;
     }
 
@@ -140,7 +137,7 @@ namespace ContactModels
       sidata.is_non_spherical = true;
       cache->reserve(atom->nmax);
       if (sidata.mesh) {
-        meshContact(sidata);
+        meshWallVelocity(sidata);
       } else if (sidata.primitive_wall_omega) {
         const int axis = sidata.primitive_wall_type - PRIMITIVE_WALL_DEFINITIONS::XCYLINDER;
         const double * const om = sidata.primitive_wall_omega;
@@ -152,54 +149,64 @@ namespace ContactModels
       sidata.reff = reffIsCurvature ? sidata.curvature.reff : sidata.radi;
     }
 
-    // A contact fix wall/gran found with triangle sidata.j (resolveTriSuperquadricContact), solved exactly
-    // against a plane. A face contact (reported as one, or with the projection of the particle's deepest
-    // point in the triangle): the triangle's own plane, once per plane for the particle, so a flat patch
-    // of triangles counts once (superquadric_midway_mesh_patches.h). Otherwise an edge or corner contact:
-    // the plane through the point of the edge or corner that fix wall/gran wrote to contact_point, normal
-    // to the direction it reports (sidata.en). A moving mesh moves with the barycentric interpolation of
-    // its node velocities at the new contact point.
-    void meshContact(SurfacesIntersectData & sidata)
+    // Mesh triangle sidata.j within the particle's bounding sphere (fix wall/gran, patches/0011): the
+    // contact with its face, an edge or a corner (sqmidway::contactWithTriangle). A face contact counts once
+    // per plane for the particle, so a flat patch of triangles counts once (superquadric_midway_mesh_patches.h);
+    // a shallow contact straddling an edge, and one across an edge or corner the mesh marks inactive (shared
+    // with a coplanar neighbour), is the face's. Writes what primitiveWallContact writes; false if there is
+    // no contact.
+    bool meshTriangleContact(SurfacesIntersectData & sidata)
     {
+      sidata.is_non_spherical = true;
+      cache->reserve(atom->nmax);
       const int i = sidata.i, tri = sidata.j;
-      double node[3][3], faceNormal[3];
-      for (int k = 0; k < 3; ++k) sidata.mesh->node(tri, k, node[k]);
-      const sqmidway::Vec3 a{node[0][0], node[0][1], node[0][2]}, b{node[1][0], node[1][1], node[1][2]},
-                           c{node[2][0], node[2][1], node[2][2]};
-      if (sqmidway::isDegenerateTriangle(a, b, c)) {
+      TriMesh * const mesh = sidata.mesh;
+      sqmidway::Vec3 node[3];
+      for (int k = 0; k < 3; ++k) {
+        double n[3];
+        mesh->node(tri, k, n);
+        node[k] = sqmidway::Vec3{n[0], n[1], n[2]};
+      }
+      if (sqmidway::isDegenerateTriangle(node[0], node[1], node[2])) {
         ++diag.degenerateTriangles;
-        warnDegenerate(sidata.mesh->id(tri));
-        skipMeshContact(sidata);
-        return;
+        warnDegenerate(mesh->id(tri));
+        return false;
       }
       const sqmidway::Shape & shape = shapeOf(i);
       const sqmidway::Pose & pose = poseOf(i, shape);
-      sidata.mesh->surfaceNorm(tri, faceNormal);
+      double faceNormal[3];
+      mesh->surfaceNorm(tri, faceNormal);
       sqmidway::Vec3 face{faceNormal[0], faceNormal[1], faceNormal[2]};
-      if (dot(pose.centre - a, face) < 0.0) face = -face;  // towards the particle
-      const sqmidway::Vec3 reported{sidata.en[0], sidata.en[1], sidata.en[2]};
-      sqmidway::WallContact w = sqmidway::contactWithPlane(shape, pose, a, face, solver);
-      const sqmidway::Vec3 foot = w.particlePoint + w.overlap * face;  // the deepest point projected onto the plane
-      const bool faceReported = std::fabs(dot(reported, face)) > 1.0 - 1e-12;
-      if (faceReported || sqmidway::faceHoldsPoint(foot, a, b, c)) {
-        if (!patchClaims.claim(i, atom->tag[i], update->ntimestep, tri, face, dot(face, a),
-                               1e-9 * shape.volumeEquivalentRadius)) {
-          ++diag.meshDuplicates;
-          skipMeshContact(sidata);
-          return;
-        }
-      } else {
-        const sqmidway::Vec3 edgePoint{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]};
-        w = sqmidway::contactWithPlane(shape, pose, edgePoint, reported, solver);
+      if (dot(pose.centre - node[0], face) < 0.0) face = -face;  // towards the particle
+      sqmidway::TriangleFeatures active;
+      for (int k = 0; k < 3; ++k) {
+        active.edge[k] = mesh->edgeActive(tri, k);
+        active.corner[k] = mesh->cornerActive(tri, k);
       }
-      if (!publishWallContact(sidata, w, shape, pose)) {
-        skipMeshContact(sidata);
-        return;
+      const sqmidway::TriangleContact c = sqmidway::contactWithTriangle(shape, pose, node, face, solver, active);
+      if (c.feature == sqmidway::TriangleFeature::FACE &&
+          !patchClaims.claim(i, atom->tag[i], update->ntimestep, tri, face, dot(face, node[0]),
+                             1e-9 * shape.volumeEquivalentRadius)) {
+        ++diag.meshDuplicates;
+        return false;
       }
+      return publishWallContact(sidata, c.wall, shape, pose) && publishWallNormal(sidata, c.wall, pose.centre);
+    }
+
+    // A moving mesh moves with the barycentric interpolation of its node velocities at the contact point;
+    // a fixed one leaves v_j as fix wall/gran set it (zero).
+    void meshWallVelocity(SurfacesIntersectData & sidata)
+    {
       MultiVectorContainer<double,3,3> * const nodeVelocity =
           sidata.mesh->prop().getElementProperty<MultiVectorContainer<double,3,3> >("v");
-      if (!nodeVelocity) return;  // a fixed mesh: v_j is zero
-      const sqmidway::Vec3 weight = sqmidway::barycentricWeights(w.contactPoint, a, b, c);
+      if (!nodeVelocity) return;
+      const int tri = sidata.j;
+      double node[3][3];
+      for (int k = 0; k < 3; ++k) sidata.mesh->node(tri, k, node[k]);
+      const sqmidway::Vec3 weight = sqmidway::barycentricWeights(
+          sqmidway::Vec3{sidata.contact_point[0], sidata.contact_point[1], sidata.contact_point[2]},
+          sqmidway::Vec3{node[0][0], node[0][1], node[0][2]}, sqmidway::Vec3{node[1][0], node[1][1], node[1][2]},
+          sqmidway::Vec3{node[2][0], node[2][1], node[2][2]});
       double ** const v = nodeVelocity->begin()[tri];
       for (int d = 0; d < 3; ++d) wallVelocity[d] = weight[0] * v[0][d] + weight[1] * v[1][d] + weight[2] * v[2][d];
       sidata.v_j = wallVelocity;

@@ -46,17 +46,18 @@
               superquadric_midway_culling.h). Only state kept from step to
               step: what one step computes for the next models is in curvature.
    Capabilities (ContactCapabilities, set in the constructor):
-   surface_resolves_primitive_walls and surface_supplies_curvature.
+   surface_resolves_primitive_walls, surface_resolves_mesh_triangles and
+   surface_supplies_curvature.
    Walls (the wall adapter, superquadric_midway_wall_contacts.h): primitive
    planes and cylinders are detected and solved exactly
    (sqmidway::contactWithPlane, sqmidway::contactInsideCylinder): fix
    wall/gran (patches/0003, 0010) sees surface_resolves_primitive_walls and
    calls checkSurfaceIntersect for them instead of its tangent-plane test.
-   Meshes: fix wall/gran detects the contact
-   (resolveTriSuperquadricContact) and supplies the normal and a point of the
-   face or edge plane; this model re-solves the overlap, the deepest point and
-   R* exactly against the triangle's plane (face contacts, counted once per
-   flat patch: superquadric_midway_mesh_patches.h) or stock's edge plane. The
+   Meshes: fix wall/gran (patches/0011) sees surface_resolves_mesh_triangles
+   and hands over each triangle within the bounding sphere; this model
+   detects and solves the contact with its face, an edge or a corner
+   (sqmidway::contactWithTriangle; face contacts counted once per flat patch:
+   superquadric_midway_mesh_patches.h). The
    wall velocity at the contact point is omega x r for a cylinder turned by
    `shear`, and the barycentric interpolation of the node velocities for a
    moving mesh. Wall contacts supply curvature.gradient too (force and torque
@@ -130,6 +131,7 @@ namespace ContactModels
       if (!wallModel && certificate_offset != warm_offset + WARM_VALUES)
         error->one(FLERR, "surface superquadric/midway: its history values are not contiguous");
       cmb->capabilities.surface_resolves_primitive_walls = true;
+      cmb->capabilities.surface_resolves_mesh_triangles = true;
       cmb->capabilities.surface_supplies_curvature = true;
     }
 
@@ -164,7 +166,8 @@ namespace ContactModels
     // Pair narrow phase: the midway-point solve, in the canonical order (lower tag first).
     inline bool checkSurfaceIntersect(SurfacesIntersectData & sidata)
     {
-      if (sidata.is_wall) return primitiveWallContact(sidata);  // fix wall/gran, primitive walls (patches/0003)
+      // fix wall/gran: mesh triangles (patches/0011) and primitive walls (patches/0003)
+      if (sidata.is_wall) return sidata.mesh ? meshTriangleContact(sidata) : primitiveWallContact(sidata);
       sidata.is_non_spherical = true;
       double * const hist = sidata.contact_history;
       const bool iFirst = atom->tag[sidata.i] <= atom->tag[sidata.j];
