@@ -13,25 +13,35 @@ model=${MODEL:-addon}
 python=${PYTHON:-.venv/bin/python}
 run="$out/run"
 mkdir -p "$run"
-rm -f "$run"/dump.*.txt
+rm -f "$run"/dump.*.txt "$run"/settled.restart "$run"/filled.restart
 
-echo "demo: $model model, $np MPI ranks; LIGGGHTS log in $run/log.liggghts"
+echo "demo: $model model, $np MPI ranks; LIGGGHTS logs in $run/log.bed.liggghts and $run/log.rotate.liggghts"
+# run_stage NAME VAR VALUE ...: one LIGGGHTS run of the demo's deck, its progress lines echoed; exits on failure
+run_stage() {
+  name=$1
+  shift
+  mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.$name.liggghts" \
+    "$@" -var out "$run" -var model "$model" \
+    -var N 360 -var sigma 1.5 -var D 0.06 -var L 0.02 -var drum_wall primitive \
+    -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
+    -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.$name.txt" 2>&1 &
+  liggghts_pid=$!
+  # progress: echo the stage lines and the progress lines (lib/progress.in) with their headers
+  sleep 1
+  tail -n +1 -f "$run/screen.$name.txt" --pid "$liggghts_pid" |
+    grep --line-buffered -E '^ +Step |^(fill|settle|rotate|WARNING|ERROR)' &
+  status=0
+  wait "$liggghts_pid" || status=$?
+  if [ "$status" -ne 0 ]; then
+    echo "demo: ERROR: LIGGGHTS exited with status $status; its output is in $run/screen.$name.txt" >&2
+    exit "$status"
+  fi
+}
 start=$(date +%s.%N)
-mpirun -np "$np" build/liggghts -in inputs/in.drum_periodic -log "$run/log.liggghts" \
-  "$@" -var out "$run" -var model "$model" \
-  -var N 360 -var sigma 1.5 -var D 0.06 -var L 0.02 -var drum_wall primitive \
-  -var E 5e6 -var rpm 40 -var revolutions 3 -var fill_time 0.4 -var settle_time 0.2 \
-  -var dump_every_s 0.05 -var thermo_every 20000 > "$run/screen.txt" 2>&1 &
-liggghts_pid=$!
-# progress: echo the stage lines and the progress lines (lib/progress.in) with their headers
-sleep 1
-tail -n +1 -f "$run/screen.txt" --pid "$liggghts_pid" | grep --line-buffered -E '^ +Step |^(fill|settle|rotate|WARNING|ERROR)' &
-status=0
-wait "$liggghts_pid" || status=$?
-if [ "$status" -ne 0 ]; then
-  echo "demo: ERROR: LIGGGHTS exited with status $status; its output is in $run/screen.txt" >&2
-  exit "$status"
-fi
+# two runs, so that each stage has its processor grid (lib/drum.in): the bed is filled and settled
+# between vertical planes, the drum turns between axial slabs
+run_stage bed "$@" -var stop_after settle
+run_stage rotate "$@" -var start rotate
 wall=$(awk -v start="$start" -v end="$(date +%s.%N)" 'BEGIN { printf "%.1f", end - start }')
 
 # dump steps count from the start of rotation, so t0 = 0 and the first frame is the settled bed (C0);

@@ -22,8 +22,8 @@ atom_style sphere, sigma 1 only: with `addon` at sigma 1.5, the ellipsoid-over-s
 a negligible change of shape that takes the add-on off its sphere and ellipsoid paths, so the
 ratio to `addon` is what those fast paths save. `--drum-wall mesh primitive` likewise adds drum runs
 against the analytic cylinder (`drum_wall primitive`), labelled e.g. `addon primitive`.
-`--grids "* 1 1"` adds drum runs at np > 1 on another processor grid than the deck's (`procs`,
-default 1 1 *: slabs along the axis), labelled e.g. `addon grid *x1x1`.
+`--grids "* 1 1"` adds drum runs at np > 1 on another processor grid of the rotation than the deck's
+(`rotate_procs`, default 1 1 *: slabs along the axis), labelled e.g. `addon grid *x1x1`.
 The runs of one repeat are interleaved, so that a slow spell on this shared machine hits all
 models alike; ratios are taken per repeat and their median printed, with the targets of the
 tracker issue. The chart (the CSV's name with .png) shows the cost per particle-step of every run,
@@ -123,7 +123,7 @@ def rotation_variables(
     so its only dumps are its ends."""
     return dict(
         DRUM,
-        **({"procs": grid} if grid else {}),
+        **({"rotate_procs": grid} if grid else {}),
         model=model,
         sigma=sigma,
         n=n,

@@ -97,7 +97,7 @@ def test_drum_resumes_from_the_filled_bed(liggghts, tmp_path):
 
 
 def test_resumed_drum_splits_the_bed_along_the_axis(liggghts, tmp_path):
-    """A bed settled on 1 rank and resumed on 2 keeps the deck's processor grid (procs = 1 1 *, slabs
+    """A bed settled on 1 rank and rotated on 2 takes the deck's rotation grid (rotate_procs = 1 1 *, slabs
     along the drum's axis), not LIGGGHTS's own choice, a horizontal plane that put a settled bed on one rank."""
     out = tmp_path / "out"
     liggghts(INPUTS / "in.drum_periodic", root=REPO, out=out, model="stock", **TINY_DRUM, **sigma_for("stock"))

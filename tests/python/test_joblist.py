@@ -66,7 +66,7 @@ def test_the_deck_command_resumes_where_the_folder_stands_and_changes_nothing(tm
 
 def test_deck_variables_follow_the_includes_of_the_chosen_model():
     periodic = spec.deck_variables("in.drum_periodic", dict(model="addon"))
-    assert periodic["N"] == "10000" and periodic["seed"] == "32452843" and periodic["procs"] == "1 1 *"
+    assert periodic["N"] == "10000" and periodic["seed"] == "32452843" and periodic["procs"] == "* 1 1"
     assert periodic["checkpoint_every_s"] == "1.0", "declared in lib/drum.in"
     assert periodic["contact_settings"] == "curvatureCapFactor 10", "declared in lib/model_addon.in"
     assert spec.deck_variables("in.drum_periodic", dict(model="sphere_addon"))["contact_settings"] == ""

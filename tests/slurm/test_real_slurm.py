@@ -5,6 +5,7 @@ Needs root and a few minutes: `make test-slurm` (not part of `make test`)."""
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import time
@@ -74,7 +75,8 @@ def test_an_array_of_three_jobs_runs_two_ranks_per_task_and_aggregates(cluster, 
         assert f"study: {name}: running (rpm, np 2)" in output and f"study: {name}: finished" in output, output
         assert (RESULTS / name / "result.json").exists()
         log = (RESULTS / name / "log.liggghts").read_text()
-        assert "1 by 1 by 2 MPI processor grid" in log, "the task's mpirun started SLURM_NTASKS = 2 ranks"
+        grid = re.search(r"(1 by 1 by 2|2 by 1 by 1) MPI processor grid", log)
+        assert grid, "the task's mpirun started SLURM_NTASKS = 2 ranks"
     subprocess.run([PYTHON, "mk/study.py", "aggregate", "--scale", "smoke"], cwd=REPO, check=True)
     assert sorted(pd.read_csv(RESULTS / "results.csv")["name"]) == sorted(names)
 
