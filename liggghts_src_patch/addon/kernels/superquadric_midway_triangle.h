@@ -29,6 +29,7 @@ struct SegmentPoint {
   Vec3 point;
   double t = 0.0;
   double value = 0.0;  // G at point: < 0 inside the particle
+  Vec3 gradient;       // grad G at point
 };
 
 // Ellipsoids: G + 1 = sqrt(y^T M y) along y = p - centre + t d is least at the vertex of the quadratic.
@@ -70,7 +71,9 @@ inline SegmentPoint deepestPointOfSegment(const Shape& shape, const Pose& pose, 
     }
   }
   r.point = p + r.t * d;
-  r.value = evaluateShapeFunction(shape, pose, r.point, false).value;
+  const FunctionEval e = evaluateShapeFunction(shape, pose, r.point, false);
+  r.value = e.value;
+  r.gradient = e.gradient;
   return r;
 }
 
@@ -125,7 +128,7 @@ inline TriangleContact contactWithTriangle(const Shape& shape, const Pose& pose,
   const Vec3 along = node[(edge + 1) % 3] - node[edge];
   const double endTolerance = 1e-12;
   const bool corner = deepest.t <= endTolerance || deepest.t >= 1.0 - endTolerance;
-  Vec3 outward = evaluateShapeFunction(shape, pose, deepest.point, false).gradient;
+  Vec3 outward = deepest.gradient;
   if (!corner) outward = outward - (dot(outward, along) / dot(along, along)) * along;
   const double length = norm(outward);
   if (!(length > 0.0)) {  // the boundary passes through the centre: keep the face's contact

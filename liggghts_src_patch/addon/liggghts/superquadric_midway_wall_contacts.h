@@ -116,17 +116,18 @@ namespace ContactModels
         w = sqmidway::contactInsideCylinder(shape, pose, axisPoint, direction, radius, solver, diag);
       } else
         error->one(FLERR, "surface superquadric/midway: unknown primitive wall type");
-      return publishWallContact(sidata, w, shape, pose) && publishWallNormal(sidata, w, x);
+      if (!publishWallContact(sidata, w, shape, pose)) return false;
+      publishWallNormal(sidata, w, x);
+      return true;
     }
 
     // en (into the particle) and delta (centre minus contact point, along en), from which fix wall/gran's
-    // compute_force takes en again. True.
-    static bool publishWallNormal(SurfacesIntersectData & sidata, const sqmidway::WallContact & w, const sqmidway::Vec3 & x)
+    // compute_force takes en again.
+    static void publishWallNormal(SurfacesIntersectData & sidata, const sqmidway::WallContact & w, const sqmidway::Vec3 & x)
     {
       const sqmidway::Vec3 en = -w.normal;
       put(en, sidata.en);
       put(dot(x - w.contactPoint, en) * en, sidata.delta);
-      return true;
     }
 
     // In surfacesIntersect, after compute_force has set radi to the volume-equivalent radius and v_j to
@@ -190,7 +191,9 @@ namespace ContactModels
         ++diag.meshDuplicates;
         return false;
       }
-      return publishWallContact(sidata, c.wall, shape, pose) && publishWallNormal(sidata, c.wall, pose.centre);
+      if (!publishWallContact(sidata, c.wall, shape, pose)) return false;
+      publishWallNormal(sidata, c.wall, pose.centre);
+      return true;
     }
 
     // A moving mesh moves with the barycentric interpolation of its node velocities at the contact point;
