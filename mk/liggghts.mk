@@ -15,9 +15,19 @@ VTK_LIBS := $(patsubst lib%.so,-l%,$(notdir $(filter-out %Python%.so %Java%.so %
 CXX      := $(if $(shell command -v ccache),ccache mpicxx,mpicxx)
 CPPFLAGS := -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -DLAMMPS_VTK -DLAMMPS_GZIP -DLAMMPS_JPEG \
             -I$(SRC_DIR) -isystem $(VTK_INC) -isystem /usr/include/eigen3
-CXXFLAGS ?= -O2 -std=c++17 -fPIC -w
-LDFLAGS  ?= -O2 -fPIC -Wl,--as-needed
+# -O3 and the build machine's instruction set make the add-on's drum 1.15x faster than -O2
+# (docs/bench/README.md, *Compiler flags*). Without contracted multiply-adds the results are the same
+# to the last digit (the gold self-tests). A cluster whose login node differs from its compute nodes
+# builds with ARCH_FLAGS set for the compute nodes (docs/cluster.md).
+ARCH_FLAGS ?= -march=native
+CXXFLAGS ?= -O3 $(ARCH_FLAGS) -ffp-contract=off -std=c++17 -fPIC -w
+LDFLAGS  ?= -O3 -fPIC -Wl,--as-needed
 LDLIBS   := $(VTK_LIBS) -ljpeg -lz
+
+# The objects depend on the flags they were compiled with: a change of flags rebuilds them.
+FLAGS_STAMP := $(OBJ_DIR)/compile_flags.txt
+COMPILE_FLAGS := $(CPPFLAGS) $(CXXFLAGS)
+$(shell mkdir -p $(OBJ_DIR) && (echo '$(COMPILE_FLAGS)' | cmp -s - $(FLAGS_STAMP) || echo '$(COMPILE_FLAGS)' > $(FLAGS_STAMP)))
 
 SRCS := $(wildcard $(SRC_DIR)/*.cpp)
 OBJS := $(patsubst $(SRC_DIR)/%.cpp,$(OBJ_DIR)/%.o,$(SRCS))
@@ -26,7 +36,7 @@ $(EXE): $(OBJS)
 	@echo "  LINK $@"
 	@$(CXX) $(LDFLAGS) -o $@ $(OBJS) $(LDLIBS)
 
-$(OBJ_DIR)/%.o: $(SRC_DIR)/%.cpp | $(OBJ_DIR)
+$(OBJ_DIR)/%.o: $(SRC_DIR)/%.cpp $(FLAGS_STAMP) | $(OBJ_DIR)
 	@echo "  CXX  $(notdir $<)"
 	@$(CXX) $(CPPFLAGS) $(CXXFLAGS) -MMD -MP -c $< -o $@
 
