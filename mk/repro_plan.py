@@ -3,12 +3,16 @@ conclusive set (the four headline claims' points) with as many seeds as the powe
 the secondary claims' points (the energy claims' at the E chosen for them), then the stiffness check's
 shapes once at the paper's 1 GPa, then (for a cluster) the rest of the paper's grid.
 
-Seeds per point: the fewest (at least verdicts.MIN_SEEDS, at most all of repro_jobs.SEEDS) with which
-every headline claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true
-contrast its effect of interest, at the between-seed scatter of the headline statistic that the
-stiffness check measured at the chosen E (a paired claim's per-bed differences taken as uncorrelated:
-sqrt(2) times that scatter). Costs: each shape's measured CPU per particle-step where a kept run has it
-(mk/cost.py otherwise).
+Seeds per point (seed_allocation): each headline point starts at verdicts.MIN_SEEDS seeds; then, one
+seed at a time, the point (or all the points of a paired claim together) that raises the
+power of the claims still short of POWER the most per CPU second gets another, until every headline
+claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true contrast its
+effect of interest, or its points have all of repro_jobs.SEEDS. The scatter is the between-seed scatter
+of the headline statistic that the stiffness check measured at the chosen E (a paired claim's per-bed
+differences taken as uncorrelated: sqrt(2) times that scatter). Kept runs cost nothing, so the check's
+own seeds count first. Costs: each shape's measured CPU per particle-step where a kept run has it
+(mk/cost.py otherwise). Points of the secondary claims that no headline claim has get the most seeds
+any headline point got.
 """
 
 from __future__ import annotations
@@ -78,42 +82,114 @@ def seed_scatter(table: pd.DataFrame, rate: str, E: float | None = None) -> floa
     return repro_analysis.pooled_log_sd(groups)
 
 
-def minimal_set_cpu_h(kept: Path, E: float, seeds: int) -> float:
-    """Estimated CPU hours of the minimal set at E with `seeds` seeds per point, beyond the kept runs."""
+def point_job(point, E: float, replicate: int):
+    return repro_jobs.drum_job(point.sigma, point.paper_rpm, E, replicate, point.paper_D)
+
+
+def minimal_set_cpu_h(kept: Path, E: float, seeds: dict) -> float:
+    """Estimated CPU hours of the minimal set at E with seeds[point] seeds per point, beyond the kept runs."""
     costs = measured_costs(kept_table(kept))
-    jobs = [
-        repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
-        for p in repro_claims.minimal_points()
-        for k in range(1, seeds + 1)
-    ]
+    jobs = [point_job(p, E, k) for p in repro_claims.minimal_points() for k in range(1, seeds[p] + 1)]
     return (
         sum(cost.estimated_cpu_s(job, costs) for job in jobs if not (kept / job.name / "result.json").exists()) / 3600
     )
 
 
-def claim_power(claim, scatter: float, seeds: int, alpha: float) -> float:
-    """Power of a claim's "agrees" test with `seeds` seeds per point at a between-seed log SD `scatter`
-    (a paired claim's per-bed differences taken as uncorrelated), Welch-Satterthwaite degrees of freedom."""
+def claim_power(claim, scatter: float, seeds, alpha: float) -> float:
+    """Power of a claim's "agrees" test with `seeds` seeds per point (a number, or a mapping from each of
+    its points to its seeds) at a between-seed log SD `scatter` (a paired claim's per-bed differences
+    taken as uncorrelated; a pair has as many beds as the fewer seeds of its two points),
+    Welch-Satterthwaite degrees of freedom."""
+    count = seeds.__getitem__ if isinstance(seeds, dict) else (lambda point: seeds)
     if claim.paired:
-        standard_error = math.sqrt(2) * scatter / math.sqrt(seeds * len(claim.terms))
-        dof = seeds * len(claim.terms) - 1
+        beds = sum(min(count(high), count(low)) for high, low in claim.terms)
+        standard_error = math.sqrt(2) * scatter / math.sqrt(beds)
+        dof = beds - 1
     else:
-        weights = [w for _, w in claim.terms]
-        standard_error = scatter * math.sqrt(sum(w**2 for w in weights) / seeds)
-        dof = sum(w**2 for w in weights) ** 2 * (seeds - 1) / sum(w**4 for w in weights)
+        shares = [(w**2, count(point)) for point, w in claim.terms]
+        variance = sum(w2 / n for w2, n in shares)
+        standard_error = scatter * math.sqrt(variance)
+        dof = variance**2 / sum(w2**2 / (n**2 * (n - 1)) for w2, n in shares)
     return Contrast(0.0, standard_error, dof).power(claim.effect, alpha)
 
 
-def seeds_for_power(scatter: float) -> tuple[int, float]:
-    """The fewest seeds per point (at most all of SEEDS) with which every headline claim reaches POWER,
-    and the least power among them with that many (below POWER when even all the seeds do not reach it)."""
-    headline = [c for c in repro_claims.claims() if c.family == repro_claims.HEADLINE]
+def headline_claims() -> list:
+    return [c for c in repro_claims.claims() if c.family == repro_claims.HEADLINE]
+
+
+def seed_allocation(scatter: float, seed_cost) -> tuple[dict, float]:
+    """Seeds per headline point (module docstring) and the least power of a headline claim with them
+    (below POWER when even all the seeds do not reach it). seed_cost(point, replicate) is the CPU cost
+    of that run, 0 for a kept one."""
+    headline = headline_claims()
     alpha = verdicts.ALPHA / len(headline)
-    for seeds in range(verdicts.MIN_SEEDS, len(repro_jobs.SEEDS) + 1):
-        least = min(claim_power(c, scatter, seeds, alpha) for c in headline)
-        if least >= POWER:
-            return seeds, least
-    return len(repro_jobs.SEEDS), least
+    most = len(repro_jobs.SEEDS)
+    seeds = {point: verdicts.MIN_SEEDS for point in repro_claims.minimal_points()}
+
+    def shortfall(allocation: dict) -> float:
+        return sum(max(POWER - claim_power(c, scatter, allocation, alpha), 0.0) for c in headline)
+
+    def raise_point(allocation: dict, point) -> dict:
+        return {**allocation, point: allocation[point] + 1}
+
+    def raise_beds(allocation: dict, claim) -> dict:
+        # a paired claim pools its beds with equal weight per bed, so all its pairs get the same number of
+        # beds, or its contrast would lean to the cheap shape's pair
+        beds = min(min(allocation[high], allocation[low]) for high, low in claim.terms) + 1
+        return {**allocation, **{p: max(allocation[p], beds) for p in claim.points()}}
+
+    unpaired = dict.fromkeys(p for c in headline if not c.paired for p in c.points())
+    moves = [lambda a, p=point: raise_point(a, p) for point in unpaired]
+    moves += [lambda a, c=claim: raise_beds(a, c) for claim in headline if claim.paired]
+    while (short := shortfall(seeds)) > 0:
+        best, best_value = None, 0.0
+        for move in moves:
+            trial = move(seeds)
+            if max(trial.values()) > most:
+                continue
+            gain = short - shortfall(trial)
+            if gain <= 1e-12:
+                continue
+            price = sum(seed_cost(p, k) for p in trial for k in range(seeds[p] + 1, trial[p] + 1))
+            value = math.inf if price <= 0 else gain / price
+            if value > best_value:
+                best, best_value = trial, value
+        if best is None:
+            break  # every claim short of POWER has all its seeds
+        seeds = best
+    if shortfall(seeds) == 0:
+        seeds = pruned(seeds, shortfall, seed_cost, headline)
+    return seeds, min(claim_power(c, scatter, seeds, alpha) for c in headline)
+
+
+def pruned(seeds: dict, shortfall, seed_cost, headline: list) -> dict:
+    """The greedy steps overshoot: takes back, dearest last seed first, every seed of a point of the
+    unpaired claims that the power can do without (a paired claim's beds are left as they are)."""
+    beds = {}
+    for claim in headline:
+        if claim.paired:
+            count = min(min(seeds[high], seeds[low]) for high, low in claim.terms)
+            beds.update({p: max(beds.get(p, 0), count) for p in claim.points()})
+    floor = {p: max(verdicts.MIN_SEEDS, beds.get(p, 0)) for p in seeds}
+    unpaired = dict.fromkeys(p for c in headline if not c.paired for p in c.points())
+    changed = True
+    while changed:
+        changed = False
+        for point in sorted(unpaired, key=lambda p: seed_cost(p, seeds[p]), reverse=True):
+            if seeds[point] > floor[point] and shortfall(trial := {**seeds, point: seeds[point] - 1}) == 0:
+                seeds, changed = trial, True
+    return seeds
+
+
+def planned_seeds(kept: Path, scatter: float, E: float) -> tuple[dict, float]:
+    """seed_allocation at E, with this list's costs and its kept runs free."""
+    costs = measured_costs(kept_table(kept))
+
+    def seed_cost(point, replicate: int) -> float:
+        job = point_job(point, E, replicate)
+        return 0.0 if (kept / job.name / "result.json").exists() else cost.estimated_cpu_s(job, costs)
+
+    return seed_allocation(scatter, seed_cost)
 
 
 def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> list:
@@ -129,17 +205,14 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
     decided = decision(table)
     mixing = decided.E[repro_claims.MIXING]
     if mixing is not None:
-        seeds, _ = seeds_for_power(seed_scatter(table, decided.rate, mixing))
+        seeds, _ = planned_seeds(kept, seed_scatter(table, decided.rate, mixing), mixing)
+        most = max(seeds.values())
         for family in (repro_claims.HEADLINE, repro_claims.SECONDARY):  # the minimal set first
             for kind, E in decided.E.items():
                 if E is None:
                     continue
                 points = repro_claims.claim_points(family, kind)
-                listed = [
-                    repro_jobs.drum_job(p.sigma, p.paper_rpm, E, k, p.paper_D)
-                    for p in points
-                    for k in range(1, seeds + 1)
-                ]
+                listed = [point_job(p, E, k) for p in points for k in range(1, seeds.get(p, most) + 1)]
                 jobs += repro_jobs.cheapest_first(listed, estimate)
     jobs += repro_jobs.cheapest_first(repro_jobs.paper_stiffness_jobs(), estimate)
     if grid:

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import repro_analysis, repro_claims, repro_figures, repro_plan, repro_window, verdicts
+from mk import repro_analysis, repro_claims, repro_figures, repro_jobs, repro_plan, repro_window, verdicts
 
 
 def markdown(table: pd.DataFrame, formats: dict | None = None) -> str:
@@ -156,12 +156,14 @@ def window_text(table: pd.DataFrame, kept: Path) -> str:
     return text
 
 
-def power_text(seeds: int, power: float) -> str:
+def power_text(seeds: dict, power: float) -> str:
+    per_point = ", ".join(f"{point.label()}: {n}" for point, n in seeds.items())
+    runs = f"{sum(seeds.values())} runs (seeds per point, sized by `repro_plan.seed_allocation`: {per_point})"
     if power >= repro_plan.POWER:
-        return f"{seeds} seeds per point give every headline claim a power of at least {repro_plan.POWER:g}"
+        return f"{runs} give every headline claim a power of at least {repro_plan.POWER:g} (the least {power:.2f})"
     return (
-        f"even all {seeds} seeds per point give the weakest headline claim a power of only {power:.2f} "
-        f"(target {repro_plan.POWER:g}); the list runs {seeds}"
+        f"{runs}: with every seed there is, the weakest headline claim reaches a power of only {power:.2f} "
+        f"(target {repro_plan.POWER:g})"
     )
 
 
@@ -180,17 +182,20 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
         scatter = repro_plan.seed_scatter(table, decided.rate)
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
         if math.isfinite(scatter):
-            seeds, power = repro_plan.seeds_for_power(scatter)
-            soft, stiff = (repro_plan.minimal_set_cpu_h(kept, E, seeds) for E in (5e6, 1e8))
+            costs = []
+            for E in repro_jobs.STIFFNESS_E:
+                seeds, power = repro_plan.planned_seeds(kept, scatter, E)
+                costs.append(f"{repro_plan.minimal_set_cpu_h(kept, E, seeds):.0f} at {E / 1e6:g} MPa")
             lines.append(
                 f"- At the between-seed scatter measured so far (pooled log SD {scatter:.3g} of `{decided.rate}`), "
                 + power_text(seeds, power)
-                + f": about {soft:.0f} CPU hours at 5 MPa, {stiff:.0f} at 100 MPa."
+                + f"; CPU hours still to run: about {', '.join(costs)}."
             )
     else:
-        seeds, power = repro_plan.seeds_for_power(repro_plan.seed_scatter(table, decided.rate, mixing))
+        seeds, power = repro_plan.planned_seeds(kept, repro_plan.seed_scatter(table, decided.rate, mixing), mixing)
         lines.append(
-            f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa: " + power_text(seeds, power) + "."
+            f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa: {power_text(seeds, power)}; about "
+            f"{repro_plan.minimal_set_cpu_h(kept, mixing, seeds):.0f} CPU hours of it are still to run."
         )
     grid_left = grid[~grid["done"]]
     lines.append(

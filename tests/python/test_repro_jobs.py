@@ -172,20 +172,68 @@ def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_pat
     decided = repro_plan.Decision("mixing_rate_per_s", pd.DataFrame(), pd.DataFrame(), {"mixing": 5e6, "energy": 1e8})
     monkeypatch.setattr(repro_plan, "decision", lambda table: decided)
     monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E: 0.05)
-    seeds, power = repro_plan.seeds_for_power(0.05)
-    assert 2 <= seeds <= 10 and power >= repro_plan.POWER
-    capped, short = repro_plan.seeds_for_power(0.5)
-    assert capped == 10 and short < repro_plan.POWER, "capped at the seeds there are, and says the power it reaches"
+    seeds, power = repro_plan.planned_seeds(tmp_path, 0.05, 5e6)
+    assert all(2 <= n <= 10 for n in seeds.values()) and power >= repro_plan.POWER
     names = [job.name for job in repro_plan.job_list(tmp_path)]
     minimal = {
         f"drum_sigma{p.sigma:g}_rpm{p.paper_rpm:g}_D{p.paper_D * 500:g}mm_E5MPa_seed{k}"
         for p in repro_claims.minimal_points()
-        for k in range(1, seeds + 1)
+        for k in range(1, seeds[p] + 1)
     }
     assert minimal <= set(names)
     first_energy = min(k for k, name in enumerate(names) if "E100MPa" in name and "rpm50" in name)
     assert max(names.index(name) for name in minimal) < first_energy, "the headline claims' runs come first"
-    assert f"drum_sigma0.75_rpm30_D100mm_E100MPa_seed{seeds}" in names, "the energy claims at their own E"
+    last = seeds[repro_claims.Point(0.75)]
+    assert f"drum_sigma0.75_rpm30_D100mm_E100MPa_seed{last}" in names, "the energy claims at their own E"
+
+
+def unit_cost(point, replicate):
+    return 1.0
+
+
+def test_every_headline_claim_reaches_the_power_with_its_seeds_or_all_seeds_are_used():
+    from mk import repro_plan, verdicts
+
+    alpha = verdicts.ALPHA / len(repro_plan.headline_claims())
+    for scatter in (0.05, 0.08, 0.105):
+        seeds, least = repro_plan.seed_allocation(scatter, unit_cost)
+        powers = [repro_plan.claim_power(c, scatter, seeds, alpha) for c in repro_plan.headline_claims()]
+        assert least == pytest.approx(min(powers)) and least >= repro_plan.POWER, scatter
+    capped, short = repro_plan.seed_allocation(0.5, unit_cost)
+    assert max(capped.values()) == 10 and short < repro_plan.POWER, "capped at the seeds there are"
+
+
+def test_cheap_points_get_more_seeds_and_kept_runs_count_first():
+    from mk import repro_claims, repro_plan
+
+    sphere, spheroids = repro_claims.Point(1.0), (repro_claims.Point(0.5), repro_claims.Point(3.0))
+
+    def spheres_cheap(point, replicate):
+        return 1.0 if point.sigma == 1.0 else 7.0
+
+    seeds, _ = repro_plan.seed_allocation(0.105, spheres_cheap)
+    assert all(seeds[sphere] > seeds[p] for p in spheroids), seeds
+    even, _ = repro_plan.seed_allocation(0.105, unit_cost)
+    cost = sum(spheres_cheap(p, k) for p, n in seeds.items() for k in range(1, n + 1))
+    assert cost <= sum(spheres_cheap(p, k) for p, n in even.items() for k in range(1, n + 1))
+
+    def kept_fifteen(point, replicate):  # sigma 1.5 has four kept runs: free
+        return 0.0 if point.sigma == 1.5 and point.paper_D == repro_claims.PAPER_D and replicate <= 4 else 1.0
+
+    assert repro_plan.seed_allocation(0.105, kept_fifteen)[0][repro_claims.Point(1.5)] >= 4
+
+
+def test_the_rpm_claims_pairs_get_as_many_beds_each():
+    from mk import repro_plan
+
+    rpm = next(c for c in repro_plan.headline_claims() if c.paired)
+
+    def dear_spheroids(point, replicate):
+        return 1.0 if point.sigma == 1.0 else 7.0
+
+    seeds, _ = repro_plan.seed_allocation(0.105, dear_spheroids)
+    beds = [min(seeds[high], seeds[low]) for high, low in rpm.terms]
+    assert len(set(beds)) == 1, beds
 
 
 def test_the_seed_scatter_pools_the_stiffness_points_within_each_e():
@@ -203,23 +251,29 @@ def test_the_seed_scatter_pools_the_stiffness_points_within_each_e():
     assert math.isnan(repro_plan.seed_scatter(table, "mixing_rate_per_s", 2e7))
 
 
-def test_the_planned_power_is_the_power_of_simulated_runs():
+@pytest.mark.parametrize("seeds", [(5, 5, 5), (3, 5, 9)])
+def test_the_planned_power_is_the_power_of_simulated_runs(seeds):
     """claim_power against the verdict test itself on simulated seeds: the rate of "agrees" when the true
-    contrast is the effect of interest (spheroids 0.5 and 3 against spheres, weights 1/2, 1/2, -1)."""
+    contrast is the effect of interest (spheroids 0.5 and 3 against spheres, weights 1/2, 1/2, -1), with
+    as many seeds at every point and with different ones."""
     import numpy as np
 
     from mk import repro_claims, repro_plan, verdicts
     from postprocess.replicates import linear_contrast
 
     claim = next(c for c in repro_claims.claims() if c.name == "spheroids_mix_faster")
-    scatter, seeds, alpha = 0.1, 5, 0.025
+    scatter, alpha = 0.1, 0.025
     rng = np.random.default_rng(3)
     means = [0.5 * claim.effect, 0.5 * claim.effect, -0.5 * claim.effect]  # the contrast equals the effect
     hits = 0
     for _ in range(3000):
-        samples = [rng.normal(mean, scatter, seeds) for mean in means]
+        samples = [rng.normal(mean, scatter, n) for mean, n in zip(means, seeds, strict=True)]
         hits += linear_contrast(samples, [w for _, w in claim.terms]).p_greater() < alpha
-    assert hits / 3000 == pytest.approx(repro_plan.claim_power(claim, scatter, seeds, alpha), abs=0.03)
+    per_point = {p: n for (p, _), n in zip(claim.terms, seeds, strict=True)}
+    planned = repro_plan.claim_power(claim, scatter, per_point, alpha)
+    assert hits / 3000 == pytest.approx(planned, abs=0.03)
+    if len(set(seeds)) == 1:
+        assert planned == pytest.approx(repro_plan.claim_power(claim, scatter, seeds[0], alpha))
     assert verdicts.ALPHA == alpha
 
 
