@@ -8,7 +8,8 @@ seed at a time, the point (or all the points of a paired claim together) that ra
 power of the claims still short of POWER the most per CPU second gets another, until every headline
 claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true contrast its
 effect of interest, or its points have all of repro_jobs.SEEDS. The scatter is the between-seed scatter
-of the headline statistic that the stiffness check measured at the chosen E (a paired claim's per-bed
+of the headline statistic in the stiffness check, pooled over its shapes and every E (each its own group:
+the levels do not count), since one E gives it only 6 degrees of freedom (a paired claim's per-bed
 differences taken as uncorrelated: sqrt(2) times that scatter). Kept runs cost nothing, so the check's
 own seeds count first. Costs: each shape's measured CPU per particle-step where a kept run has it
 (mk/cost.py otherwise). Points of the secondary claims that no headline claim has get the most seeds
@@ -205,7 +206,7 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
     decided = decision(table)
     mixing = decided.E[repro_claims.MIXING]
     if mixing is not None:
-        seeds, _ = planned_seeds(kept, seed_scatter(table, decided.rate, mixing), mixing)
+        seeds, _ = planned_seeds(kept, seed_scatter(table, decided.rate), mixing)
         most = max(seeds.values())
         for family in (repro_claims.HEADLINE, repro_claims.SECONDARY):  # the minimal set first
             for kind, E in decided.E.items():

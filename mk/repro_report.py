@@ -192,7 +192,7 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
                 + f"; CPU hours still to run: about {', '.join(costs)}."
             )
     else:
-        seeds, power = repro_plan.planned_seeds(kept, repro_plan.seed_scatter(table, decided.rate, mixing), mixing)
+        seeds, power = repro_plan.planned_seeds(kept, repro_plan.seed_scatter(table, decided.rate), mixing)
         lines.append(
             f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa: {power_text(seeds, power)}; about "
             f"{repro_plan.minimal_set_cpu_h(kept, mixing, seeds):.0f} CPU hours of it are still to run."

@@ -171,7 +171,7 @@ def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_pat
 
     decided = repro_plan.Decision("mixing_rate_per_s", pd.DataFrame(), pd.DataFrame(), {"mixing": 5e6, "energy": 1e8})
     monkeypatch.setattr(repro_plan, "decision", lambda table: decided)
-    monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E: 0.05)
+    monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E=None: 0.05)
     seeds, power = repro_plan.planned_seeds(tmp_path, 0.05, 5e6)
     assert all(2 <= n <= 10 for n in seeds.values()) and power >= repro_plan.POWER
     names = [job.name for job in repro_plan.job_list(tmp_path)]
