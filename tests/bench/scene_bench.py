@@ -52,7 +52,7 @@ DRUM = dict(D=0.1, L=0.02, mesh=REPO / "meshes" / "drum_D100_L20_shell.stl", E=1
 # Targets of the tracker issue "Speed against accuracy, stability where methods fail, add-on against stock".
 TARGET_SPHERE_RATIO = 1.2  # add-on sigma 1 / stock atom_style sphere, at most
 TARGET_ELLIPSOID_RATIO = 0.5  # add-on / stock superquadric at sigma != 1, at most
-TARGET_SPEEDUP = 1.8  # np 1 -> np 2, at least, at 10,000 particles
+TARGET_SPEEDUP = 1.9  # np 1 -> np 2, at least, at 10,000 particles
 TARGET_ELLIPSOID_OVER_SPHERE = 3.0  # add-on sigma 1.5 / sphere_addon (the same laws on atom_style sphere), at most
 SPHERE_MODELS = ("sphere", "sphere_addon")  # atom_style sphere: sigma 1 and n 2 only
 SPEEDUP_TARGET_N = 10000
@@ -331,7 +331,7 @@ def main() -> None:
         help='drum, np > 1: also run on these processor grids (e.g. "* 1 1"), beside the deck\'s',
     )
     parser.add_argument("--dt-fraction", type=float, default=0.1, help="dt / Rayleigh time, every stage")
-    parser.add_argument("--fill", type=float, default=None, help="fill time (s); packing 0.15, drum 0.4")
+    parser.add_argument("--fill", type=float, default=None, help="fill time (s); packing and drum 0.4")
     parser.add_argument(
         "--settle",
         type=float,
@@ -356,7 +356,7 @@ def main() -> None:
         plot(pd.read_csv(args.csv), args.csv.with_suffix(".png"))
         return
     packing = args.scene == "packing"
-    args.fill = args.fill if args.fill is not None else (0.15 if packing else 0.4)
+    args.fill = args.fill if args.fill is not None else 0.4
     args.settle = args.settle if args.settle is not None else (0.05 if packing else 0.1)
     args.csv = args.csv or REPO / "docs" / "bench" / f"scene_bench_{args.scene}.csv"
     if not LIGGGHTS.exists():
