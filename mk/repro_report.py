@@ -87,10 +87,21 @@ def stiffness_text(E: dict) -> str:
             "- Adopted stiffness: **not decided yet** (the stiffness check has not finished); no claim has a"
             " verdict until it is.\n"
         )
-    shown = {kind: "not decided yet" if value is None else f"**E = {value / 1e6:g} MPa**" for kind, value in E.items()}
+    reference = repro_claims.STIFFNESS_REFERENCE_E
+
+    def shown(value) -> str:
+        if value is None:
+            return "not decided yet"
+        why = (
+            "no softer E agrees with it"
+            if value == reference
+            else f"the softest E that agrees with {reference / 1e6:g} MPa"
+        )
+        return f"**E = {value / 1e6:g} MPa** ({why})"
+
     return (
-        f"- Adopted stiffness: {shown[repro_claims.MIXING]} for the mixing and bed claims, "
-        f"{shown[repro_claims.ENERGY]} for the energy claims (the softest E that agrees with 100 MPa).\n"
+        f"- Adopted stiffness: {shown(E[repro_claims.MIXING])} for the mixing and bed claims, "
+        f"{shown(E[repro_claims.ENERGY])} for the energy claims.\n"
     )
 
 
