@@ -41,7 +41,9 @@ L = 0.02
 PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
 # insertion seeds, all prime: the decks' default and the ablation's replicates', then primes near them (not 49979687,
 # the particle distribution's own seed in lib/fill.in)
-SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 15485867, 67867979, 86028157, 15485917)
+# insertion seeds, primes as LIGGGHTS requires, none of them the decks' own template and distribution seeds
+# (inputs/lib/fill.in, template_*.in), which LIGGGHTS refuses to share
+SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 32452883, 67867979, 86028157, 15485917)
 # the paper averages its energies over 3-10 s at 30 rpm: revolutions 1.5 to 5. Ours start there too and last at
 # least 2 revolutions (docs/reproduction.md, "The steady window")
 STEADY_START_REVOLUTIONS = 1.5

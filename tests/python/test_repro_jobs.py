@@ -284,3 +284,16 @@ def test_a_named_frozen_binary_is_used_as_it_is_and_a_missing_one_is_refused_by_
     assert repro_jobs.frozen_binary(tmp_path, "abc123") == (kept, "abc123")
     with pytest.raises(SystemExit, match=r"no frozen binary of build def456 .* \['abc123'\]"):
         repro_jobs.frozen_binary(tmp_path, "def456")
+
+
+def test_no_insertion_seed_is_one_of_the_decks_own_seeds():
+    """LIGGGHTS refuses an insertion whose seed equals its particle template's or distribution's."""
+    lib = spec.REPO / "inputs" / "lib"
+    fixed = set()
+    for deck in [lib / "fill.in", *lib.glob("template_*.in")]:
+        fixed |= {
+            int(s) for s in re.findall(r"(?:particletemplate/\S+|particledistribution/\S+)\s+(\d+)", deck.read_text())
+        }
+    assert fixed, "the decks' own seeds were not found"
+    assert not fixed & set(repro_jobs.SEEDS), fixed & set(repro_jobs.SEEDS)
+    assert len(set(repro_jobs.SEEDS)) == len(repro_jobs.SEEDS)
