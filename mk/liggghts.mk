@@ -15,13 +15,8 @@ VTK_LIBS := $(patsubst lib%.so,-l%,$(notdir $(filter-out %Python%.so %Java%.so %
 CXX      := $(if $(shell command -v ccache),ccache mpicxx,mpicxx)
 CPPFLAGS := -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -DLAMMPS_VTK -DLAMMPS_GZIP -DLAMMPS_JPEG \
             -I$(SRC_DIR) -isystem $(VTK_INC) -isystem /usr/include/eigen3
-# -O3 and the build machine's instruction set make the add-on's drum 1.10-1.12x faster than -O2
-# (docs/bench/README.md, *Compiler flags*). Without contracted multiply-adds the results are the same
-# to the last digit (the gold self-tests). No AVX-512: valgrind 3.19, which the tests run the engine
-# under, cannot decode it (it would add up to 9 % in the sigma 3 drum). A cluster whose login node differs from its compute
-# nodes builds with ARCH_FLAGS set for the compute nodes (docs/cluster.md).
-ARCH_FLAGS ?= -march=native -mno-avx512f
-CXXFLAGS ?= -O3 $(ARCH_FLAGS) -ffp-contract=off -std=c++17 -fPIC -w
+include mk/compile_flags.mk
+CXXFLAGS ?= $(OPT_FLAGS) -fPIC -w
 LDFLAGS  ?= -O3 -fPIC -Wl,--as-needed
 LDLIBS   := $(VTK_LIBS) -ljpeg -lz
 

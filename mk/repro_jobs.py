@@ -39,10 +39,9 @@ PAPER_N = 10000
 D = 0.10  # ours
 L = 0.02
 PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
-# insertion seeds, all prime: the decks' default and the ablation's replicates', then primes near them (not 49979687,
-# the particle distribution's own seed in lib/fill.in)
-# insertion seeds, primes as LIGGGHTS requires, none of them the decks' own template and distribution seeds
-# (inputs/lib/fill.in, template_*.in), which LIGGGHTS refuses to share
+# insertion seeds, all prime as LIGGGHTS requires: the decks' default and the ablation's replicates', then primes
+# near them, none of them the decks' own distribution and template seeds (lib/fill.in, lib/template_*.in), which
+# LIGGGHTS refuses to share
 SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 32452883, 67867979, 86028157, 15485917)
 # the paper averages its energies over 3-10 s at 30 rpm: revolutions 1.5 to 5. Ours start there too and last at
 # least 2 revolutions (docs/reproduction.md, "The steady window")
@@ -179,6 +178,7 @@ ENGINE_SOURCES = (
     "liggghts_src_patch/apply.sh",
     "liggghts_src_patch/style_contact_model_user.whitelist",
     "mk/liggghts.mk",
+    "mk/compile_flags.mk",
     "mk/fetch_liggghts.sh",
 )
 

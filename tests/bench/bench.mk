@@ -9,9 +9,8 @@ ADDON   := liggghts_src_patch/addon/kernels
 
 CXX      := mpicxx
 CPPFLAGS := -DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -I$(BENCH) -I$(ADDON) -I$(SRC_DIR) -isystem /usr/include/eigen3
-# the flags of build/liggghts (mk/liggghts.mk), so that both solvers run as they do in the engine
-ARCH_FLAGS ?= -march=native -mno-avx512f
-CXXFLAGS := -O3 $(ARCH_FLAGS) -ffp-contract=off -std=c++17 -ffunction-sections
+include mk/compile_flags.mk
+CXXFLAGS := $(OPT_FLAGS) -ffunction-sections
 # -MMD: every object depends on the LIGGGHTS headers it includes. The patches change contact_interface.h
 # (SurfacesIntersectData); objects compiled on both sides of that change disagree on its layout, and stock
 # then reads its velocities and masses from the wrong offsets (a warm start that changed from run to run).

@@ -331,7 +331,7 @@ def main() -> None:
         help='drum, np > 1: also run on these processor grids (e.g. "* 1 1"), beside the deck\'s',
     )
     parser.add_argument("--dt-fraction", type=float, default=0.1, help="dt / Rayleigh time, every stage")
-    parser.add_argument("--fill", type=float, default=None, help="fill time (s); packing and drum 0.4")
+    parser.add_argument("--fill", type=float, default=0.4, help="fill time (s)")
     parser.add_argument(
         "--settle",
         type=float,
@@ -356,7 +356,6 @@ def main() -> None:
         plot(pd.read_csv(args.csv), args.csv.with_suffix(".png"))
         return
     packing = args.scene == "packing"
-    args.fill = args.fill if args.fill is not None else 0.4
     args.settle = args.settle if args.settle is not None else (0.05 if packing else 0.1)
     args.csv = args.csv or REPO / "docs" / "bench" / f"scene_bench_{args.scene}.csv"
     if not LIGGGHTS.exists():
