@@ -1,15 +1,19 @@
-"""Where the loop time of the periodic drum goes: `perf record` of the timed rotation stage, grouped.
+"""Where the loop time of a scene goes: `perf record` of a LIGGGHTS run, its samples grouped.
 
-    .venv/bin/python tests/bench/profile_drum.py [--model addon|stock] [--sigma 3] [--n 2] [--rotate 0.05]
-                                                 [--binary build/liggghts] [--csv PATH]
+    .venv/bin/python tests/bench/profile_drum.py [--scene drum|packing] [--model addon|stock] [--sigma 3] [--n 2]
+                                                 [--rotate 0.05] [--binary build/liggghts] [--csv PATH]
 
-Runs the scene of tests/bench/scene_bench.py (drum, N = 500, dt = 0.2 t_Rayleigh, 30 rpm, np 1) from its
-cached settled bed (the bench prepares it, untimed, if it is missing) under `perf record` (sampling, no
-call graph), then sums the samples of each symbol into groups by name: the add-on's gauge evaluations,
-surface geometry (ray distance, curvature, support points), Newton, culling, pre-screens, gradient, the surface
-model wrapper and cache, the other contact models, stock's superquadric solver, the integrator, neighbour
-lists, communication, libm and the rest. Prints the groups as % of all samples of the LIGGGHTS process,
-and with --csv writes them. Needs `perf` (Debian package linux-perf). A script that prints numbers, not a test.
+The scenes of tests/bench/scene_bench.py at np 1:
+- drum (default): N = 500, dt = 0.2 t_Rayleigh, 30 rpm, rotated for --rotate seconds from its cached settled
+  bed (the bench prepares it, untimed, if it is missing);
+- packing: the pour, N = 300, dt = 0.1 t_Rayleigh, --fill then --settle seconds (scene_bench's blocky pour);
+  perf samples the whole run, the fill included, and "timed stage" is the settle stage's loop.
+Runs the scene under `perf record` (sampling, no call graph), then sums the samples of each symbol into
+groups by name: the add-on's gauge evaluations, surface geometry (ray distance, curvature, support points),
+Newton, culling, pre-screens, gradient, the surface model wrapper and cache, the other contact models,
+stock's superquadric solver, the integrator, neighbour lists, communication, libm and the rest. Prints the
+groups as % of all samples of the LIGGGHTS process, and with --csv writes them. Needs `perf` (Debian package
+linux-perf). A script that prints numbers, not a test.
 """
 
 from __future__ import annotations
@@ -46,7 +50,7 @@ GROUPS = [
     (
         "add-on: gauge evaluations",
         r"evaluateShapeFunction|evaluateGaugeBody|nestedGauge|pNorm2|euclideanGauge"
-        r"|scaledGauge",
+        r"|scaledGauge|flatNorm|equalBlockinessGauge|evaluateEqualBlockiness",
     ),
     (
         "add-on: surface points and curvature",
@@ -97,9 +101,19 @@ def group_of(symbol: str) -> str:
     return "rest"
 
 
-def profile(args) -> pd.DataFrame:
+def scene_deck(args, scratch: str) -> tuple[str, dict]:
+    """The deck and its variables of the profiled run (scene_bench's)."""
+    if args.scene == "packing":
+        return "in.packing", scene_bench.packing_variables(args.model, args.sigma, args.n, scratch, args)
     bed = scene_bench.prepared_drum(args.model, args.sigma, args.n, args.drum_wall, args, args.binary)
+    return "in.drum_periodic", scene_bench.rotation_variables(
+        args.model, args.sigma, args.n, args.drum_wall, bed, scratch, args
+    )
+
+
+def profile(args) -> pd.DataFrame:
     with tempfile.TemporaryDirectory() as scratch:
+        deck, variables = scene_deck(args, scratch)
         data = Path(scratch) / "perf.data"
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
         cmd = [
@@ -115,16 +129,11 @@ def profile(args) -> pd.DataFrame:
             "1",
             str(args.binary),
             "-in",
-            str(scene_bench.REPO / "inputs" / "in.drum_periodic"),
+            str(scene_bench.REPO / "inputs" / deck),
             "-log",
             str(Path(scratch) / "log.liggghts"),
         ]
-        variables = dict(
-            scene_bench.rotation_variables(args.model, args.sigma, args.n, args.drum_wall, bed, scratch, args),
-            root=scene_bench.REPO,
-            thermo_every=100000,
-        )
-        for name, value in variables.items():
+        for name, value in dict(variables, root=scene_bench.REPO, thermo_every=100000).items():
             cmd += ["-var", name, str(value)]
         run = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=scratch)
         if run.returncode != 0:
@@ -167,24 +176,32 @@ def profile(args) -> pd.DataFrame:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scene", choices=["drum", "packing"], default="drum")
     parser.add_argument("--model", default="addon")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--n", type=float, default=2.0, help="blockiness (n1 = n2)")
-    parser.add_argument("--N", type=int, default=500)
+    parser.add_argument("--N", type=int, default=None, help="drum 500, packing 300")
     parser.add_argument(
         "--drum-wall", choices=["mesh", "primitive"], default="mesh", help="the STL shell or the analytic cylinder"
     )
-    parser.add_argument("--dt-fraction", type=float, default=0.2)
+    parser.add_argument("--dt-fraction", type=float, default=None, help="drum 0.2, packing 0.1")
     parser.add_argument("--fill", type=float, default=0.4)
-    parser.add_argument("--settle", type=float, default=0.1)
+    parser.add_argument("--settle", type=float, default=None, help="drum 0.1 (preparation), packing 0.05")
     parser.add_argument("--rotate", type=float, default=0.05)
     parser.add_argument("--binary", type=Path, default=scene_bench.LIGGGHTS)
     parser.add_argument("--csv", type=Path, default=None)
     parser.add_argument("--top", type=int, default=15, help="also print the N heaviest symbols")
     args = parser.parse_args()
+    packing = args.scene == "packing"
+    for name, drum, pour in (("N", 500, 300), ("dt_fraction", 0.2, 0.1), ("settle", 0.1, 0.05)):
+        if getattr(args, name) is None:
+            setattr(args, name, pour if packing else drum)
     args.binary = args.binary.resolve()
     grouped, symbols = profile(args)
-    print(f"{args.model} sigma {args.sigma:g} n {args.n:g}, {args.binary}: share of the LIGGGHTS process's samples")
+    print(
+        f"{args.scene}, {args.model} sigma {args.sigma:g} n {args.n:g}, {args.binary}: "
+        "share of the LIGGGHTS process's samples"
+    )
     for _, row in grouped.iterrows():
         print(f"  {row['percent']:5.1f} %  {row['group']}")
     print(f"heaviest {args.top} symbols:")

@@ -138,6 +138,22 @@ def rotation_variables(
     )
 
 
+def packing_variables(model: str, sigma: float, n: float, out: str, args) -> dict:
+    """The deck variables of the packing scene: a pour of --N particles for --fill seconds into a box as
+    deep at any N (its width grows as sqrt(N / 1000) from 3 cm), then --settle seconds, the timed stage."""
+    return dict(
+        model=model,
+        sigma=sigma,
+        n=n,
+        N=args.N,
+        W=0.03 * (args.N / 1000) ** 0.5,
+        out=out,
+        dt_fraction=args.dt_fraction,
+        fill_time=args.fill,
+        settle_time=args.settle,
+    )
+
+
 def run_scene(
     scene: str,
     model: str,
@@ -151,24 +167,7 @@ def run_scene(
 ) -> dict:
     with tempfile.TemporaryDirectory() as scratch:
         if scene == "packing":
-            width = 0.03 * (args.N / 1000) ** 0.5
-            stdout = run_deck(
-                "in.packing",
-                dict(
-                    model=model,
-                    sigma=sigma,
-                    n=n,
-                    N=args.N,
-                    W=width,
-                    out=scratch,
-                    dt_fraction=args.dt_fraction,
-                    fill_time=args.fill,
-                    settle_time=args.settle,
-                ),
-                np_,
-                scratch,
-                binary,
-            )
+            stdout = run_deck("in.packing", packing_variables(model, sigma, n, scratch, args), np_, scratch, binary)
         else:
             bed = prepared_drum(model, sigma, n, wall, args, binary)
             stdout = run_deck(

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -355,4 +356,117 @@ TEST(WholeBlockiness, TheGaugeOfABlockyShapeMatchesThePowPathToRoundOff) {
       }
     }
   }
+}
+
+TEST(EqualBlockiness, TheFlatGaugeMatchesTheNestedOneToRoundOff) {
+  // one blockiness n1 = n2 = n takes the flat norm ||s||_n (detail::equalBlockinessGauge) instead of the nested
+  // ||(||(s1, s2)||_n, s3)||_n it equals: the same value, gradient and Hessian, on the symmetry planes and axes too
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  double worstValue = 0.0, worstGradient = 0.0, worstHessian = 0.0;
+  for (const double n : {2.0, 2.5, 3.0, 4.0, 5.5, 6.0, 8.0, 10.0}) {
+    for (int k = 0; k < 2000; ++k) {
+      double s[3] = {u(rng), u(rng), u(rng)};
+      if (k % 4 == 1) s[k % 3] = 0.0;          // a symmetry plane
+      if (k % 8 == 3) s[k % 3] = s[(k + 1) % 3] = 0.0;  // an axis
+      if (k % 16 == 5) s[0] = s[1] = s[2];      // a corner direction
+      for (const bool hessian : {false, true}) {
+        const detail::ScaledGauge flat = detail::equalBlockinessGauge(s, n, hessian);
+        const detail::ScaledGauge nested = detail::nestedGauge(s, n, n, hessian);
+        worstValue = std::max(worstValue, std::fabs(flat.value - nested.value) / nested.value);
+        const double hScale = (n - 1.0) / nested.value;  // the Hessian's size (it is 0 on an axis)
+        for (int i = 0; i < 3; ++i) {
+          worstGradient = std::max(worstGradient, std::fabs(flat.g[i] - nested.g[i]));  // |g| is about 1
+          if (hessian)
+            for (int j = 0; j < 3; ++j)
+              worstHessian = std::max(worstHessian, std::fabs(flat.h[i][j] - nested.h[i][j]) / hScale);
+        }
+      }
+    }
+  }
+  EXPECT_LT(worstValue, 1e-14);  // 7.6e-16 measured
+  EXPECT_LT(worstGradient, 1e-14);  // 1.0e-15
+  EXPECT_LT(worstHessian, 1e-14);  // 1.1e-15 of (n - 1) / H
+  // the shape's own evaluation takes the flat path for n1 = n2 and the nested one otherwise
+  const double x[3] = {0.3, -0.2, 0.45};
+  const Shape equal = makeShape(0.4, 0.5, 0.7, 4, 4), unequal = makeShape(0.4, 0.5, 0.7, 4, 6);
+  EXPECT_EQ(detail::scaledGauge(equal, x, true).value, detail::equalBlockinessGauge(x, 4, true).value);
+  EXPECT_EQ(detail::scaledGauge(unequal, x, true).value, detail::nestedGauge(x, 4, 6, true).value);
+}
+
+TEST(RayDistance, TheMidwayIteratesEvaluationAndNoConfirmingEvaluationChangeNoDistance) {
+  // distanceToSurface of a blocky shape from a point inside, given G at that point (as pairContactAt passes the
+  // converged midway iterate's) and without it, against the unoptimised loop that evaluates G there and again at
+  // the root; one blockiness (the flat gauge: the same value and gradient with or without the Hessian) to the bit
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> depth(1e-4, 0.9999);  // from near the centre to the surface
+  auto unoptimised = [](const Shape& s, const Pose& p, const Vec3& X, const Vec3& dir, double length) {
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity(), alpha = 0.0;
+    FunctionEval e = evaluateShapeFunction(s, p, X, false);
+    if (!(e.value < 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < 100; ++k) {
+      const double slope = dot(e.gradient, dir);
+      double next = slope > 0.0 ? alpha - e.value / slope : std::numeric_limits<double>::quiet_NaN();
+      if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * length;
+      const bool settled = std::fabs(next - alpha) <= 4.0 * std::numeric_limits<double>::epsilon() * (length + next);
+      alpha = next;
+      e = evaluateShapeFunction(s, p, X + alpha * dir, false);
+      if (!std::isfinite(e.value)) return std::numeric_limits<double>::quiet_NaN();
+      if (settled || e.value == 0.0) return alpha;
+      (e.value < 0.0 ? lo : hi) = alpha;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  int rays = 0;
+  for (const double n : {3.0, 4.0, 6.0, 8.0, 10.0}) {
+    const Shape s = makeShape(0.4, 0.7, 1.1, n, n);
+    for (int k = 0; k < 400; ++k) {
+      const Pose p = randomPose(rng, 1.0);
+      const Vec3 dir = randomUnit(rng);
+      const Vec3 X = p.centre + depth(rng) * (supportPoint(s, p, randomUnit(rng)) - p.centre);  // inside
+      const double reference = unoptimised(s, p, X, dir, s.volumeEquivalentRadius);
+      const FunctionEval atX = evaluateShapeFunction(s, p, X, true);
+      ASSERT_TRUE(std::isfinite(reference));
+      ASSERT_EQ(distanceToSurface(s, p, X, dir, s.volumeEquivalentRadius), reference) << "n " << n;
+      ASSERT_EQ(distanceToSurface(s, p, X, dir, s.volumeEquivalentRadius, &atX), reference) << "n " << n;
+      ++rays;
+    }
+  }
+  EXPECT_EQ(rays, 2000);
+  // two blockinesses (the nested gauge, whose gradient with the Hessian differs at round-off): to 1e-14
+  const Shape nested = makeShape(0.4, 0.7, 1.1, 4, 6);
+  for (int k = 0; k < 400; ++k) {
+    const Pose p = randomPose(rng, 1.0);
+    const Vec3 dir = randomUnit(rng);
+    const Vec3 X = p.centre + depth(rng) * (supportPoint(nested, p, randomUnit(rng)) - p.centre);
+    const FunctionEval atX = evaluateShapeFunction(nested, p, X, true);
+    const double reference = unoptimised(nested, p, X, dir, nested.volumeEquivalentRadius);
+    ASSERT_NEAR(distanceToSurface(nested, p, X, dir, nested.volumeEquivalentRadius, &atX), reference, 1e-14 * 1.1);
+  }
+}
+
+TEST(EqualBlockiness, TheWorldFrameEvaluationMatchesTheRotatedBodyFrameOne) {
+  // G of one blockiness at world points (evaluateShapeFunction's path for n1 = n2) against the body-frame gauge
+  // rotated, R D^-1 H_s D^-1 R^T: the value and gradient to the bit, the Hessian to round-off
+  std::mt19937 rng(35);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  double worstHessian = 0.0;
+  for (const double n : {2.5, 3.0, 4.0, 8.0}) {
+    const Shape s = makeShape(0.4, 0.7, 1.1, n, n);
+    for (int k = 0; k < 500; ++k) {
+      const Pose p = randomPose(rng, 1.0);
+      const Vec3 X = p.centre + Vec3{0.4 * u(rng), 0.7 * u(rng), 1.1 * u(rng)};
+      const FunctionEval world = evaluateShapeFunction(s, p, X, true);
+      const FunctionEval body = evaluateGaugeBody(s, toBody(p, X), true);
+      ASSERT_EQ(world.value, body.value - 1.0);
+      const Vec3 gradient = p.rotation * body.gradient;
+      for (int i = 0; i < 3; ++i) ASSERT_EQ(world.gradient[i], gradient[i]);
+      const Mat3 hessian = rotateTensor(p.rotation, body.hessian);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          worstHessian = std::max(worstHessian, std::fabs(world.hessian.m[i][j] - hessian.m[i][j]) * 0.4 * 0.4 *
+                                                    body.value / (n - 1.0));  // relative to (n - 1) / (H a_min^2)
+    }
+  }
+  EXPECT_LT(worstHessian, 1e-14);
 }

@@ -12,7 +12,8 @@
 // to pass through X. Written with s = (x/a, y/b, z/c), H is a nested p-norm:
 //     H = || ( ||(s1, s2)||_n2 , s3 ) ||_n1,
 // which is how the GENERAL path evaluates it (and its derivatives) without overflow for large n or
-// 0/0 on the symmetry axes. G and F have the same zero level set and the same curvature there.
+// 0/0 on the symmetry axes; with one blockiness n1 = n2 it is the flat norm ||s||_n1. G and F have the
+// same zero level set and the same curvature there.
 #ifndef SUPERQUADRIC_MIDWAY_SHAPE_H
 #define SUPERQUADRIC_MIDWAY_SHAPE_H
 
@@ -152,7 +153,7 @@ inline int wholeExponent(double p) {
   const int whole = static_cast<int>(p);
   return whole == p && whole >= 2 && whole <= 10 ? whole : 0;
 }
-inline double power(double x, double p) {
+SQMIDWAY_INLINE double power(double x, double p) {
   const int whole = wholeExponent(p);
   if (!whole) return std::pow(x, p);
   const double x2 = x * x, x4 = x2 * x2;
@@ -168,7 +169,7 @@ inline double power(double x, double p) {
     default: return x4 * x4 * x2;
   }
 }
-inline double root(double x, double p) {
+SQMIDWAY_INLINE double root(double x, double p) {
   switch (wholeExponent(p)) {
     case 2: return std::sqrt(x);
     case 3: return std::cbrt(x);
@@ -264,9 +265,53 @@ inline ScaledGauge nestedGauge(const double s[3], double n1, double n2, bool wit
   return out;
 }
 
+// GENERAL with one blockiness n = n1 = n2: the nested norm is the flat one, H = ||s||_n, so three powers
+// and one root (nestedGauge takes two of each, and composes two Hessians). With r_k = |s_k| / H,
+//   dH/ds_k = g_k = sign(s_k) r_k^(n-1),   d2H/ds_k ds_l = (n - 1) (delta_kl r_k^(n-2) - g_k g_l) / H,
+// evaluated, as nestedGauge does, at s / max|s_k|. FlatNorm holds H, g and r^(n-2) (H = 0 at s = 0).
+struct FlatNorm {
+  double value = 0.0;
+  double g[3] = {0.0, 0.0, 0.0};
+  double rPow[3] = {0.0, 0.0, 0.0};  // r_k^(n-2)
+};
+inline FlatNorm flatNorm(const double s[3], double n) {
+  FlatNorm f;
+  const double m = std::max({std::fabs(s[0]), std::fabs(s[1]), std::fabs(s[2])});
+  if (m == 0.0) return f;
+  const double invM = 1.0 / m;
+  double share[3], sum = 0.0;  // (|s_k| / m)^n, then r_k^n = share_k / sum
+  for (int k = 0; k < 3; ++k) sum += share[k] = power(std::fabs(s[k]) * invM, n);
+  f.value = m * root(sum, n);  // root(sum) in [1, 3^(1/n)]
+  const double invSum = 1.0 / sum, invH = 1.0 / f.value;
+  const int whole = wholeExponent(n);  // r^(n-2) by multiplication (no division), else as share / r^2
+  for (int k = 0; k < 3; ++k) {
+    const double r = std::fabs(s[k]) * invH;
+    if (whole)
+      f.rPow[k] = whole == 2 ? 1.0 : (whole == 3 ? r : power(r, whole - 2));
+    else
+      f.rPow[k] = r > 0.0 ? share[k] * invSum / (r * r) : 0.0;  // n > 2 here
+    f.g[k] = (s[k] < 0.0 ? -1.0 : 1.0) * f.rPow[k] * r;
+  }
+  return f;
+}
+inline ScaledGauge equalBlockinessGauge(const double s[3], double n, bool withHessian) {
+  const FlatNorm f = flatNorm(s, n);
+  ScaledGauge out;
+  out.value = f.value;
+  if (!(f.value > 0.0)) return out;
+  for (int k = 0; k < 3; ++k) out.g[k] = f.g[k];
+  if (withHessian) {
+    const double scale = (n - 1.0) / f.value;
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) out.h[k][l] = scale * ((k == l ? f.rPow[k] : 0.0) - f.g[k] * f.g[l]);
+  }
+  return out;
+}
+
 inline ScaledGauge scaledGauge(const Shape& shape, const double s[3], bool withHessian) {
-  return shape.path == ShapePath::GENERAL ? nestedGauge(s, shape.n1, shape.n2, withHessian)
-                                          : euclideanGauge(s, withHessian);
+  if (shape.path != ShapePath::GENERAL) return euclideanGauge(s, withHessian);
+  return shape.n1 == shape.n2 ? equalBlockinessGauge(s, shape.n1, withHessian)
+                              : nestedGauge(s, shape.n1, shape.n2, withHessian);
 }
 
 }  // namespace detail
@@ -282,6 +327,29 @@ inline FunctionEval evaluateGaugeBody(const Shape& shape, const Vec3& x, bool wi
     e.gradient[k] = sg.g[k] / axes[k];
     if (withHessian)
       for (int l = 0; l < 3; ++l) e.hessian.m[k][l] = sg.h[k][l] / (axes[k] * axes[l]);
+  }
+  return e;
+}
+
+// G = H - 1 of one blockiness n at a world point, without rotating a Hessian: with the body-frame D = diag(a, b, c),
+// grad G = R D^-1 g and Hess G = ((n - 1) / H) (R diag(r^(n-2) / a_k^2) R^T - grad G grad G^T) (detail::flatNorm).
+// Its value and gradient are evaluateGaugeBody's to the bit.
+inline FunctionEval evaluateEqualBlockiness(const Shape& shape, const Pose& pose, const Vec3& X, bool withHessian) {
+  const double axes[3] = {shape.a, shape.b, shape.c};
+  const Vec3 x = toBody(pose, X);
+  const double s[3] = {x.x / axes[0], x.y / axes[1], x.z / axes[2]};
+  const detail::FlatNorm f = detail::flatNorm(s, shape.n1);
+  FunctionEval e;
+  e.value = f.value - 1.0;
+  if (!(f.value > 0.0)) return e;  // centre: gradient undefined, left zero (callers treat as degenerate)
+  e.gradient = pose.rotation * Vec3{f.g[0] / axes[0], f.g[1] / axes[1], f.g[2] / axes[2]};
+  if (withHessian) {
+    const double scale = (shape.n1 - 1.0) / f.value;
+    e.hessian = rotateDiagonal(pose.rotation, {scale * f.rPow[0] / (axes[0] * axes[0]),
+                                               scale * f.rPow[1] / (axes[1] * axes[1]),
+                                               scale * f.rPow[2] / (axes[2] * axes[2])});
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) e.hessian.m[k][l] -= scale * e.gradient[k] * e.gradient[l];
   }
   return e;
 }
@@ -303,6 +371,7 @@ inline FunctionEval evaluateShapeFunction(const Shape& shape, const Pose& pose, 
         for (int l = 0; l < 3; ++l) e.hessian.m[k][l] = (pose.quadric.m[k][l] - e.gradient[k] * e.gradient[l]) * inv;
     return e;
   }
+  if (shape.path == ShapePath::GENERAL && shape.n1 == shape.n2) return evaluateEqualBlockiness(shape, pose, X, withHessian);
   const bool sphere = shape.path == ShapePath::SPHERE;
   FunctionEval e = evaluateGaugeBody(shape, sphere ? X - pose.centre : toBody(pose, X), withHessian);
   e.value -= 1.0;

@@ -355,8 +355,8 @@ inline PairContact pairContactAt(const MidwaySystem& sys, const MidwayIterate& i
     return r;
   }
   const Vec3 n = (1.0 / norm(it.fi.gradient)) * it.fi.gradient;
-  const double alpha = distanceToSurface(si, pi, it.X, n, sys.length());
-  const double beta = distanceToSurface(sj, pj, it.X, -n, sys.length());
+  const double alpha = distanceToSurface(si, pi, it.X, n, sys.length(), &it.fi);
+  const double beta = distanceToSurface(sj, pj, it.X, -n, sys.length(), &it.fj);
   if (!std::isfinite(alpha) || !std::isfinite(beta)) return r;  // FAILED
   r.normal = n;
   r.surfacePointI = it.X + alpha * n;

@@ -64,7 +64,10 @@ inline double rayQuadricRoot(double inside, double pq, double qq) {
 // Root alpha > 0 of G(X + alpha dir) for X inside (G(X) < 0). G is convex along the ray, so the root is
 // unique. Spheres and ellipsoids: |p + alpha q| = 1 in the scaled body frame, a quadratic (its stable
 // root. Otherwise safeguarded Newton, bisection whenever Newton leaves the bracket. NaN if none is found.
-inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3& X, const Vec3& dir, double length) {
+// `atX`, if given, is G already evaluated at X (its value and gradient: a converged midway iterate's), which
+// saves Newton's first evaluation.
+inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3& X, const Vec3& dir, double length,
+                                const FunctionEval* atX = nullptr) {
   if (usesQuadric(shape, pose)) {  // (y + alpha dir)^T M (y + alpha dir) = 1
     const Vec3 y = X - pose.centre, Md = pose.quadric * dir;
     return rayQuadricRoot(dot(y, pose.quadric * y) - 1.0, dot(y, Md), dot(dir, Md));
@@ -76,17 +79,18 @@ inline double distanceToSurface(const Shape& shape, const Pose& pose, const Vec3
   }
   double lo = 0.0, hi = std::numeric_limits<double>::infinity();
   double alpha = 0.0;
-  FunctionEval e = evaluateShapeFunction(shape, pose, X, false);
+  FunctionEval e = atX != nullptr ? *atX : evaluateShapeFunction(shape, pose, X, false);
   if (!(e.value < 0.0)) return std::numeric_limits<double>::quiet_NaN();
   for (int k = 0; k < 100; ++k) {
     const double slope = dot(e.gradient, dir);
     double next = slope > 0.0 ? alpha - e.value / slope : std::numeric_limits<double>::quiet_NaN();
     if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * length;
-    const bool settled = std::fabs(next - alpha) <= 4.0 * std::numeric_limits<double>::epsilon() * (length + next);
+    // a step at round-off is the root: no evaluation there (its value would only confirm it)
+    if (std::fabs(next - alpha) <= 4.0 * std::numeric_limits<double>::epsilon() * (length + next)) return next;
     alpha = next;
     e = evaluateShapeFunction(shape, pose, X + alpha * dir, false);
     if (!std::isfinite(e.value)) return std::numeric_limits<double>::quiet_NaN();
-    if (settled || e.value == 0.0) return alpha;
+    if (e.value == 0.0) return alpha;
     (e.value < 0.0 ? lo : hi) = alpha;
   }
   return std::numeric_limits<double>::quiet_NaN();
