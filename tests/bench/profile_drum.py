@@ -39,8 +39,14 @@ GROUPS = [
         r"stillSeparated|stillApart|motionSince|rotationChordBound|unitQuaternion|issueCertificate|separationGap"
         r"|boundingBoxGap|storeCertificate|loadCertificate|largestExtent",
     ),
-    ("add-on: pre-screens", r"prescreenPair|prescreenedContact|boundingBox|separatedAlong|supportFunction"),
-    ("add-on: gradient", r"potentialGradient|contactGradient|meanCurvatureGradient|solveTransposed|solveMidwayAdjoint"),
+    (
+        "add-on: pre-screens",
+        r"prescreenPair|prescreenedContact|boundingBox|separatedAlong|supportFunction|dualFlatNorm",
+    ),
+    (
+        "add-on: gradient",
+        r"potentialGradient|contactGradient|CurvatureGradient|solveTransposed|solveMidwayAdjoint",
+    ),
     (
         "add-on: Newton",
         r"runNewton|newtonStep|schurStep|LuFactors|solveLinear|solveSymmetric3|MidwaySystem::evaluate"

@@ -470,3 +470,23 @@ TEST(EqualBlockiness, TheWorldFrameEvaluationMatchesTheRotatedBodyFrameOne) {
   }
   EXPECT_LT(worstHessian, 1e-14);
 }
+
+TEST(EqualBlockiness, TheSupportFunctionAsADualNormMatchesTheSupportPoint) {
+  // h(n) of one blockiness as the dual norm ||D R^T n||_q (no support point) against n . (support point - centre),
+  // the nested path's; and h(n) >= n . (X - centre) for surface points X (the support function is a maximum)
+  std::mt19937 rng(36);
+  double worst = 0.0;
+  for (const double n : {2.5, 3.0, 4.0, 5.5, 6.0, 8.0, 10.0}) {
+    const Shape s = makeShape(0.4, 0.7, 1.1, n, n);
+    for (int k = 0; k < 500; ++k) {
+      const Pose p = randomPose(rng, 1.0);
+      const Vec3 d = randomUnit(rng);
+      const double h = supportFunction(s, p, d);
+      const double viaPoint = dot(d, supportPoint(s, p, d) - p.centre);
+      worst = std::max(worst, std::fabs(h - viaPoint) / viaPoint);
+      const Vec3 X = supportPoint(s, p, randomUnit(rng));
+      ASSERT_GE(h * (1.0 + 1e-14), dot(d, X - p.centre)) << "n " << n;
+    }
+  }
+  EXPECT_LT(worst, 1e-14);
+}
