@@ -41,8 +41,19 @@ L = 0.02
 PAPER_DIAMETERS = (0.20, 0.22, 0.24, 0.28, 0.32)  # its fill levels 21 % ... 8 %
 # insertion seeds, all prime as LIGGGHTS requires: the decks' default and the ablation's replicates', then primes
 # near them, none of them the decks' own distribution and template seeds (lib/fill.in, lib/template_*.in), which
-# LIGGGHTS refuses to share
-SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 32452883, 67867979, 86028157, 15485917)
+# LIGGGHTS refuses to share; 20, since the spheres' scatter asks for more seeds of them than of any spheroid
+SEEDS = (32452843, 15485863, 67867967, 86028121, 49979693, 32452867, 32452883, 67867979, 86028157, 15485917) + (
+    32452909,
+    15485933,
+    67867999,
+    86028221,
+    49979737,
+    32452997,
+    15485989,
+    67868011,
+    86028223,
+    49979767,
+)
 # the paper averages its energies over 3-10 s at 30 rpm: revolutions 1.5 to 5. Ours start there too and last at
 # least 2 revolutions (docs/reproduction.md, "The steady window")
 STEADY_START_REVOLUTIONS = 1.5

@@ -3,15 +3,18 @@ conclusive set (the four headline claims' points) with as many seeds as the powe
 the secondary claims' points (the energy claims' at the E chosen for them), then the stiffness check's
 shapes once at the paper's 1 GPa, then (for a cluster) the rest of the paper's grid.
 
-Seeds per point (seed_allocation): each headline point starts at verdicts.MIN_SEEDS seeds; then, one
+Seeds per point (seed_allocation): each headline point starts at MIN_OWN_SEEDS seeds; then, one
 seed at a time, the point (or all the points of a paired claim together) that raises the
 power of the claims still short of POWER the most per CPU second gets another, until every headline
 claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true contrast its
-effect of interest, or its points have all of repro_jobs.SEEDS. The scatter is the between-seed scatter
-of the headline statistic in the stiffness check, pooled over its shapes and every E (each its own group:
-the levels do not count), since one E gives it only 6 degrees of freedom (a paired claim's per-bed
-differences taken as uncorrelated: sqrt(2) times that scatter). Kept runs cost nothing, so the check's
-own seeds count first. Costs: each shape's measured CPU per particle-step where a kept run has it
+effect of interest, or its points have all of repro_jobs.SEEDS. Each point has its own between-seed
+scatter (point_scatters): the pooled log SD of the headline statistic over the kept runs of its shape
+class, spheres (sigma 1) or spheroids, every point and E of the class its own group (the levels do not
+count), or the point's own SD where it has MIN_OWN_SEEDS seeds and that is larger. The verdicts' Welch
+contrast weighs each point by its own variance, and the spheres scatter three times as much as the
+spheroids, so the classes are kept apart. The scatter is re-estimated as seeds come in; only the scatter,
+not the effect, steers the seeds (an internal pilot: the test's level holds). Kept runs cost nothing, so
+their seeds count first. Costs: each shape's measured CPU per particle-step where a kept run has it
 (mk/cost.py otherwise). Points of the secondary claims that no headline claim has get the most seeds
 any headline point got.
 """
@@ -70,17 +73,51 @@ def decision(table: pd.DataFrame) -> Decision:
     return Decision(rate, scatter, stiffness, verdicts.adopted(stiffness, repro_jobs.STIFFNESS_SEEDS))
 
 
-def seed_scatter(table: pd.DataFrame, rate: str, E: float | None = None) -> float:
-    """Pooled between-seed standard deviation of log(rate) over the stiffness points at E (every E of
-    the check, each its own group, when E is None: the scatter measured so far)."""
-    energies = [E] if E is not None else sorted(set(table["E"])) if len(table) else []
-    groups = []
-    for point in repro_claims.STIFFNESS_POINTS:
-        for value in energies:
-            values = verdicts.log_values(verdicts.point_rows(table, point, value), rate)
-            if len(values) >= 2:
-                groups.append(values.to_numpy())
-    return repro_analysis.pooled_log_sd(groups)
+SPHERES, SPHEROIDS = "spheres", "spheroids"
+MIN_OWN_SEEDS = 3  # every point gets 3 seeds at least, from which its own SD counts (2 degrees of freedom)
+
+
+def shape_class(sigma: float) -> str:
+    return SPHERES if math.isclose(sigma, 1.0) else SPHEROIDS
+
+
+def _log_groups(table: pd.DataFrame, rate: str) -> dict:
+    """The log values of `rate` per (sigma, paper_rpm, D, E) of the kept runs, each with at least 2."""
+    if table.empty or rate not in table:
+        return {}
+    groups = {}
+    for key, rows in table.groupby(["sigma", "paper_rpm", "D", "E"]):
+        values = verdicts.log_values(rows, rate)
+        if len(values) >= 2:
+            groups[key] = values.to_numpy()
+    return groups
+
+
+def class_scatter(table: pd.DataFrame, rate: str) -> dict:
+    """Pooled between-seed log SD of `rate` per shape class over every point and E of the kept runs (each
+    its own group); NaN for a class without a group of 2 seeds."""
+    groups = _log_groups(table, rate)
+    return {
+        name: repro_analysis.pooled_log_sd([g for (sigma, *_), g in groups.items() if shape_class(sigma) == name])
+        for name in (SPHERES, SPHEROIDS)
+    }
+
+
+def point_scatters(table: pd.DataFrame, rate: str, points, E: float) -> dict:
+    """Each point's planning scatter at E: its class's pooled SD (class_scatter; a class without one takes the
+    other's), or the point's own SD at E where it has MIN_OWN_SEEDS seeds and that is larger."""
+    pooled = class_scatter(table, rate)
+    known = [v for v in pooled.values() if math.isfinite(v)]
+    fallback = max(known) if known else math.nan
+    scatters = {}
+    for point in points:
+        value = pooled[shape_class(point.sigma)]
+        value = value if math.isfinite(value) else fallback
+        own = verdicts.log_values(verdicts.point_rows(table, point, E), rate) if len(table) else pd.Series(dtype=float)
+        if len(own) >= MIN_OWN_SEEDS:
+            value = max(value, float(own.std(ddof=1))) if math.isfinite(value) else float(own.std(ddof=1))
+        scatters[point] = value
+    return scatters
 
 
 def point_job(point, E: float, replicate: int):
@@ -96,52 +133,49 @@ def minimal_set_cpu_h(kept: Path, E: float, seeds: dict) -> float:
     )
 
 
-def claim_power(claim, scatter: float, seeds, alpha: float) -> float:
+def claim_power(claim, scatter, seeds, alpha: float) -> float:
     """Power of a claim's "agrees" test with `seeds` seeds per point (a number, or a mapping from each of
-    its points to its seeds) at a between-seed log SD `scatter` (a paired claim's per-bed differences
-    taken as uncorrelated; a pair has as many beds as the fewer seeds of its two points),
-    Welch-Satterthwaite degrees of freedom."""
+    its points to its seeds) at a between-seed log SD `scatter` (a number, or a mapping from each point
+    to its own), with the verdicts' standard error and Welch-Satterthwaite degrees of freedom. A paired
+    claim is the mean of its pairs' mean per-bed differences (verdicts.contrast), a pair having as many
+    beds as the fewer seeds of its two points and its differences a variance of 2 SD^2 (uncorrelated)."""
     count = seeds.__getitem__ if isinstance(seeds, dict) else (lambda point: seeds)
+    sd = scatter.__getitem__ if isinstance(scatter, dict) else (lambda point: scatter)
     if claim.paired:
-        beds = sum(min(count(high), count(low)) for high, low in claim.terms)
-        standard_error = math.sqrt(2) * scatter / math.sqrt(beds)
-        dof = beds - 1
+        weight2 = 1.0 / len(claim.terms) ** 2
+        terms = [
+            (weight2 * 2.0 * max(sd(high), sd(low)) ** 2, min(count(high), count(low))) for high, low in claim.terms
+        ]
     else:
-        shares = [(w**2, count(point)) for point, w in claim.terms]
-        variance = sum(w2 / n for w2, n in shares)
-        standard_error = scatter * math.sqrt(variance)
-        dof = variance**2 / sum(w2**2 / (n**2 * (n - 1)) for w2, n in shares)
-    return Contrast(0.0, standard_error, dof).power(claim.effect, alpha)
+        terms = [(w**2 * sd(point) ** 2, count(point)) for point, w in claim.terms]
+    parts = [(wv / n, n) for wv, n in terms]  # each term's share of the contrast's variance
+    variance = sum(part for part, _ in parts)
+    dof = variance**2 / sum(part**2 / (n - 1) for part, n in parts)
+    return Contrast(0.0, math.sqrt(variance), dof).power(claim.effect, alpha)
 
 
 def headline_claims() -> list:
     return [c for c in repro_claims.claims() if c.family == repro_claims.HEADLINE]
 
 
-def seed_allocation(scatter: float, seed_cost) -> tuple[dict, float]:
+def seed_allocation(scatter, seed_cost) -> tuple[dict, float]:
     """Seeds per headline point (module docstring) and the least power of a headline claim with them
-    (below POWER when even all the seeds do not reach it). seed_cost(point, replicate) is the CPU cost
-    of that run, 0 for a kept one."""
+    (below POWER when even all the seeds do not reach it). scatter: a log SD, or one per point
+    (point_scatters); seed_cost(point, replicate) is the CPU cost of that run, 0 for a kept one."""
     headline = headline_claims()
     alpha = verdicts.ALPHA / len(headline)
     most = len(repro_jobs.SEEDS)
-    seeds = {point: verdicts.MIN_SEEDS for point in repro_claims.minimal_points()}
+    seeds = {point: MIN_OWN_SEEDS for point in repro_claims.minimal_points()}
 
     def shortfall(allocation: dict) -> float:
         return sum(max(POWER - claim_power(c, scatter, allocation, alpha), 0.0) for c in headline)
 
-    def raise_point(allocation: dict, point) -> dict:
-        return {**allocation, point: allocation[point] + 1}
+    def raise_unit(allocation: dict, unit: tuple) -> dict:
+        # a pair's two points grow together: its beds are the fewer seeds of the two
+        beds = min(allocation[p] for p in unit) + 1
+        return {**allocation, **{p: max(allocation[p], beds) for p in unit}}
 
-    def raise_beds(allocation: dict, claim) -> dict:
-        # a paired claim pools its beds with equal weight per bed, so all its pairs get the same number of
-        # beds, or its contrast would lean to the cheap shape's pair
-        beds = min(min(allocation[high], allocation[low]) for high, low in claim.terms) + 1
-        return {**allocation, **{p: max(allocation[p], beds) for p in claim.points()}}
-
-    unpaired = dict.fromkeys(p for c in headline if not c.paired for p in c.points())
-    moves = [lambda a, p=point: raise_point(a, p) for point in unpaired]
-    moves += [lambda a, c=claim: raise_beds(a, c) for claim in headline if claim.paired]
+    moves = [lambda a, u=unit: raise_unit(a, u) for unit in allocation_units(headline)]
     while (short := shortfall(seeds)) > 0:
         best, best_value = None, 0.0
         for move in moves:
@@ -163,27 +197,32 @@ def seed_allocation(scatter: float, seed_cost) -> tuple[dict, float]:
     return seeds, min(claim_power(c, scatter, seeds, alpha) for c in headline)
 
 
+def allocation_units(headline: list) -> list[tuple]:
+    """What gets seeds together: each point of an unpaired claim alone, and each pair of a paired claim."""
+    units = dict.fromkeys((p,) for c in headline if not c.paired for p in c.points())
+    units.update(dict.fromkeys(tuple(pair) for c in headline if c.paired for pair in c.terms))
+    return list(units)
+
+
 def pruned(seeds: dict, shortfall, seed_cost, headline: list) -> dict:
-    """The greedy steps overshoot: takes back, dearest last seed first, every seed of a point of the
-    unpaired claims that the power can do without (a paired claim's beds are left as they are)."""
-    beds = {}
-    for claim in headline:
-        if claim.paired:
-            count = min(min(seeds[high], seeds[low]) for high, low in claim.terms)
-            beds.update({p: max(beds.get(p, 0), count) for p in claim.points()})
-    floor = {p: max(verdicts.MIN_SEEDS, beds.get(p, 0)) for p in seeds}
-    unpaired = dict.fromkeys(p for c in headline if not c.paired for p in c.points())
+    """The greedy steps overshoot: takes back, dearest last seed first, every seed of a point (or a bed of
+    a pair) that the power can do without, down to MIN_OWN_SEEDS."""
     changed = True
     while changed:
         changed = False
-        for point in sorted(unpaired, key=lambda p: seed_cost(p, seeds[p]), reverse=True):
-            if seeds[point] > floor[point] and shortfall(trial := {**seeds, point: seeds[point] - 1}) == 0:
-                seeds, changed = trial, True
+        units = sorted(allocation_units(headline), key=lambda u: sum(seed_cost(p, seeds[p]) for p in u), reverse=True)
+        for unit in units:
+            beds = min(seeds[p] for p in unit)
+            if beds > MIN_OWN_SEEDS:
+                trial = {**seeds, **{p: seeds[p] - 1 for p in unit if seeds[p] == beds}}
+                if shortfall(trial) == 0:
+                    seeds, changed = trial, True
     return seeds
 
 
-def planned_seeds(kept: Path, scatter: float, E: float) -> tuple[dict, float]:
-    """seed_allocation at E, with this list's costs and its kept runs free."""
+def planned_seeds(kept: Path, scatter, E: float) -> tuple[dict, float]:
+    """seed_allocation at E (scatter: a log SD, or one per point), with this list's costs and its kept runs
+    free."""
     costs = measured_costs(kept_table(kept))
 
     def seed_cost(point, replicate: int) -> float:
@@ -206,7 +245,9 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
     decided = decision(table)
     mixing = decided.E[repro_claims.MIXING]
     if mixing is not None:
-        seeds, _ = planned_seeds(kept, seed_scatter(table, decided.rate), mixing)
+        seeds, _ = planned_seeds(
+            kept, point_scatters(table, decided.rate, repro_claims.minimal_points(), mixing), mixing
+        )
         most = max(seeds.values())
         for family in (repro_claims.HEADLINE, repro_claims.SECONDARY):  # the minimal set first
             for kind, E in decided.E.items():

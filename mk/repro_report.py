@@ -189,24 +189,31 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
         " probes have them).",
     ]
     mixing = decided.E[repro_claims.MIXING]
+    points = repro_claims.minimal_points()
+    classes = repro_plan.class_scatter(table, decided.rate) if len(table) else {}
+    measured = ", ".join(f"{name} {value:.3g}" for name, value in classes.items() if math.isfinite(value))
     if mixing is None:
-        scatter = repro_plan.seed_scatter(table, decided.rate)
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")
-        if math.isfinite(scatter):
+        if measured:
             costs = []
             for E in repro_jobs.STIFFNESS_E:
-                seeds, power = repro_plan.planned_seeds(kept, scatter, E)
+                seeds, power = repro_plan.planned_seeds(
+                    kept, repro_plan.point_scatters(table, decided.rate, points, E), E
+                )
                 costs.append(f"{repro_plan.minimal_set_cpu_h(kept, E, seeds):.0f} at {E / 1e6:g} MPa")
             lines.append(
-                f"- At the between-seed scatter measured so far (pooled log SD {scatter:.3g} of `{decided.rate}`), "
+                f"- At the between-seed scatter measured so far (pooled log SD of `{decided.rate}`: {measured}), "
                 + power_text(seeds, power)
                 + f"; CPU hours still to run: about {', '.join(costs)}."
             )
     else:
-        seeds, power = repro_plan.planned_seeds(kept, repro_plan.seed_scatter(table, decided.rate), mixing)
+        scatters = repro_plan.point_scatters(table, decided.rate, points, mixing)
+        seeds, power = repro_plan.planned_seeds(kept, scatters, mixing)
         lines.append(
-            f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa: {power_text(seeds, power)}; about "
-            f"{repro_plan.minimal_set_cpu_h(kept, mixing, seeds):.0f} CPU hours of it are still to run."
+            f"- The minimal conclusive set runs at E = {mixing / 1e6:g} MPa, at the between-seed scatter of the kept "
+            f"runs (pooled log SD of `{decided.rate}`: {measured}; a point's own where larger): "
+            f"{power_text(seeds, power)}; about {repro_plan.minimal_set_cpu_h(kept, mixing, seeds):.0f} CPU hours of "
+            "it are still to run."
         )
     grid_left = grid[~grid["done"]]
     lines.append(

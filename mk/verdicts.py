@@ -29,7 +29,7 @@ from mk.repro_claims import (
     Claim,
     Point,
 )
-from postprocess.replicates import Contrast, holm, linear_contrast, paired_contrast
+from postprocess.replicates import Contrast, holm, linear_contrast
 
 ALPHA = 0.025  # one-sided; a two-sided 95 % interval
 MIN_SEEDS = 2
@@ -58,16 +58,19 @@ def contrast(claim: Claim, table: pd.DataFrame, E: float, rate: str) -> tuple[Co
     a term has fewer than MIN_SEEDS."""
     metric = rate if claim.metric == "rate" else claim.metric
     if claim.paired:
+        # per pair the bed's own differences; the claim is the mean of the pairs' mean differences, each pair
+        # with its own scatter (Welch), so a pair of quiet, dear beds needs fewer of them than a noisy one
         differences, counts = [], []
         for high, low in claim.terms:
             a = point_rows(table, high, E).set_index("bed")
             b = point_rows(table, low, E).set_index("bed")
             shared = a.index.intersection(b.index)
             d = (log_values(a.loc[shared], metric) - log_values(b.loc[shared], metric)).dropna()
-            differences += d.tolist()
+            differences.append(d.to_numpy())
             counts.append(len(d))
-        found = paired_contrast(differences) if min(counts) >= MIN_SEEDS else None
-        return found, counts
+        if min(counts) < MIN_SEEDS:
+            return None, counts
+        return linear_contrast(differences, [1.0 / len(differences)] * len(differences)), counts
     samples = [log_values(point_rows(table, point, E), metric) for point, _ in claim.terms]
     counts = [len(s) for s in samples]
     if min(counts) < MIN_SEEDS:

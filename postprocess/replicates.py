@@ -4,8 +4,8 @@ replicates, one-sided tests, Holm's multiplicity correction and power.
 Runs of one point (the same deck and variables, different insertion seeds) are independent samples, so
 the interval of a mean is Student-t over the replicates; a linear contrast of point means (a difference,
 or a pooled sum over several points) has the unequal-variance standard error with Welch-Satterthwaite
-degrees of freedom; a contrast of points that share their beds is the mean of per-bed differences
-(paired). Verdicts built on these: mk/verdicts.py.
+degrees of freedom; points that share their beds give one sample of per-bed differences (paired), which
+enters a linear contrast as a sample of its own. Verdicts built on these: mk/verdicts.py.
 """
 
 from __future__ import annotations
@@ -116,14 +116,6 @@ def linear_contrast(samples: Sequence[Sequence[float]], weights: Sequence[float]
         return Contrast(estimate, 0.0, float("inf"))
     dof = variance**2 / sum(p**2 / (s.size - 1) for p, s in zip(parts, samples, strict=True))
     return Contrast(estimate, float(np.sqrt(variance)), float(dof))
-
-
-def paired_contrast(differences: Sequence[float]) -> Contrast:
-    """The mean of per-block differences (one per shared bed) with its Student-t standard error."""
-    d = _finite(differences, "paired contrast")
-    if d.size < 2:
-        return Contrast(float(d.mean()), float("nan"), float("nan"))
-    return Contrast(float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size)), float(d.size - 1))
 
 
 def holm(p_values: Sequence[float]) -> list[float]:

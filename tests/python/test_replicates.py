@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from postprocess.replicates import Contrast, holm, linear_contrast, mean_interval, paired_contrast, pool
+from postprocess.replicates import Contrast, holm, linear_contrast, mean_interval, pool
 
 T_975 = {2: 4.302653, 4: 2.776445}  # Student-t quantiles (tables)
 
@@ -44,9 +44,9 @@ def test_a_pooled_contrast_weights_each_point():
     assert contrast.standard_error == pytest.approx(math.sqrt(0.25 / 3 + 1 / 3 + 9 / 3))
 
 
-def test_a_paired_contrast_is_scipys_paired_t_test():
+def test_the_contrast_of_one_sample_of_per_bed_differences_is_scipys_paired_t_test():
     high, low = np.array([1.2, 1.5, 1.1, 1.4]), np.array([1.0, 1.2, 1.0, 1.1])
-    contrast = paired_contrast(high - low)
+    contrast = linear_contrast([high - low], [1.0])
     paired = stats.ttest_rel(high, low)
     assert contrast.p_greater(0.0) == pytest.approx(paired.pvalue / 2, rel=1e-9)
     assert contrast.interval().low == pytest.approx(paired.confidence_interval(0.95).low, rel=1e-9)
@@ -55,7 +55,7 @@ def test_a_paired_contrast_is_scipys_paired_t_test():
 def test_too_few_values_give_no_interval_and_no_p_value():
     contrast = linear_contrast([[1.0], [2.0, 3.0]], [1.0, -1.0])
     assert math.isnan(contrast.interval().low) and math.isnan(contrast.p_greater())
-    assert math.isnan(paired_contrast([0.1]).standard_error)
+    assert math.isnan(linear_contrast([[0.1]], [1.0]).standard_error)
     with pytest.raises(ValueError, match="one weight per sample"):
         linear_contrast([[1.0, 2.0]], [1.0, -1.0])
 

@@ -171,7 +171,7 @@ def test_once_e_is_chosen_the_minimal_set_follows_with_power_sized_seeds(tmp_pat
 
     decided = repro_plan.Decision("mixing_rate_per_s", pd.DataFrame(), pd.DataFrame(), {"mixing": 5e6, "energy": 1e8})
     monkeypatch.setattr(repro_plan, "decision", lambda table: decided)
-    monkeypatch.setattr(repro_plan, "seed_scatter", lambda table, rate, E=None: 0.05)
+    monkeypatch.setattr(repro_plan, "point_scatters", lambda table, rate, points, E: dict.fromkeys(points, 0.05))
     seeds, power = repro_plan.planned_seeds(tmp_path, 0.05, 5e6)
     assert all(2 <= n <= 10 for n in seeds.values()) and power >= repro_plan.POWER
     names = [job.name for job in repro_plan.job_list(tmp_path)]
@@ -200,7 +200,7 @@ def test_every_headline_claim_reaches_the_power_with_its_seeds_or_all_seeds_are_
         powers = [repro_plan.claim_power(c, scatter, seeds, alpha) for c in repro_plan.headline_claims()]
         assert least == pytest.approx(min(powers)) and least >= repro_plan.POWER, scatter
     capped, short = repro_plan.seed_allocation(0.5, unit_cost)
-    assert max(capped.values()) == 10 and short < repro_plan.POWER, "capped at the seeds there are"
+    assert max(capped.values()) == len(repro_jobs.SEEDS) and short < repro_plan.POWER, "capped at the seeds there are"
 
 
 def test_cheap_points_get_more_seeds_and_kept_runs_count_first():
@@ -223,7 +223,13 @@ def test_cheap_points_get_more_seeds_and_kept_runs_count_first():
     assert repro_plan.seed_allocation(0.105, kept_fifteen)[0][repro_claims.Point(1.5)] >= 4
 
 
-def test_the_rpm_claims_pairs_get_as_many_beds_each():
+def scatter_by_class(spheres: float, spheroids: float) -> dict:
+    from mk import repro_claims
+
+    return {p: spheres if p.sigma == 1.0 else spheroids for p in repro_claims.minimal_points()}
+
+
+def test_a_pairs_two_points_grow_together_and_a_quiet_dear_pair_gets_fewer_beds():
     from mk import repro_plan
 
     rpm = next(c for c in repro_plan.headline_claims() if c.paired)
@@ -231,24 +237,57 @@ def test_the_rpm_claims_pairs_get_as_many_beds_each():
     def dear_spheroids(point, replicate):
         return 1.0 if point.sigma == 1.0 else 7.0
 
-    seeds, _ = repro_plan.seed_allocation(0.105, dear_spheroids)
-    beds = [min(seeds[high], seeds[low]) for high, low in rpm.terms]
-    assert len(set(beds)) == 1, beds
+    seeds, _ = repro_plan.seed_allocation(scatter_by_class(0.15, 0.05), dear_spheroids)
+    (sphere_high, sphere_low), (spheroid_high, spheroid_low) = rpm.terms
+    assert seeds[spheroid_high] <= seeds[spheroid_low] and seeds[sphere_high] <= seeds[sphere_low]
+    assert min(seeds[spheroid_high], seeds[spheroid_low]) < min(seeds[sphere_high], seeds[sphere_low]), seeds
+    even, _ = repro_plan.seed_allocation(scatter_by_class(0.1, 0.1), dear_spheroids)
+    assert min(even[spheroid_high], even[spheroid_low]) >= min(seeds[spheroid_high], seeds[spheroid_low])
 
 
-def test_the_seed_scatter_pools_the_stiffness_points_within_each_e():
-    from mk import repro_plan
+def test_every_point_gets_three_seeds_and_noisy_cheap_points_get_more():
+    from mk import repro_claims, repro_plan
 
-    rows = [
-        dict(sigma=sigma, paper_rpm=30, D=0.1, E=E, mixing_rate_per_s=level * factor)
-        for sigma, E, level in ((1.0, 5e6, 0.2), (1.0, 1e8, 0.1), (1.5, 5e6, 0.3))
-        for factor in (0.9, 1.0, 1.1)
-    ]
-    table = pd.DataFrame(rows)
-    one = float(pd.Series([math.log(0.9), 0.0, math.log(1.1)]).std())
-    assert repro_plan.seed_scatter(table, "mixing_rate_per_s") == pytest.approx(one), "levels do not count"
-    assert repro_plan.seed_scatter(table, "mixing_rate_per_s", 5e6) == pytest.approx(one)
-    assert math.isnan(repro_plan.seed_scatter(table, "mixing_rate_per_s", 2e7))
+    def spheres_cheap(point, replicate):
+        return 1.0 if point.sigma == 1.0 else 7.0
+
+    seeds, least = repro_plan.seed_allocation(scatter_by_class(0.15, 0.05), spheres_cheap)
+    assert min(seeds.values()) == repro_plan.MIN_OWN_SEEDS and least >= repro_plan.POWER
+    assert seeds[repro_claims.Point(1.0)] > seeds[repro_claims.Point(3.0)]
+    one_scatter, _ = repro_plan.seed_allocation(0.1, spheres_cheap)  # the spheroids' seeds follow their own scatter
+    assert sum(seeds[p] for p in seeds if p.sigma != 1.0) < sum(one_scatter[p] for p in one_scatter if p.sigma != 1.0)
+
+
+def test_the_scatter_is_pooled_per_shape_class_and_a_point_takes_its_own_where_larger():
+    from mk import repro_claims, repro_plan
+
+    def rows(sigma, E, level, factors, rpm=30):
+        return [dict(sigma=sigma, paper_rpm=rpm, D=0.1, E=E, mixing_rate_per_s=level * f) for f in factors]
+
+    quiet, noisy = (0.95, 1.0, 1.05), (0.7, 1.0, 1.3)
+    table = pd.DataFrame(
+        rows(1.0, 5e6, 0.2, noisy)
+        + rows(1.0, 1e8, 0.1, noisy)
+        + rows(1.0, 1e8, 0.3, noisy, rpm=50)
+        + rows(1.5, 5e6, 0.3, quiet)
+        + rows(1.5, 1e8, 0.35, quiet)
+        + rows(3.0, 1e8, 0.25, noisy)
+    )
+    sd = {
+        name: float(pd.Series([math.log(f) for f in factors]).std()) for name, factors in (("q", quiet), ("n", noisy))
+    }
+    spheroids = math.sqrt((2 * sd["q"] ** 2 + sd["n"] ** 2) / 3)  # pooled over three groups of 2 dof each
+    classes = repro_plan.class_scatter(table, "mixing_rate_per_s")
+    assert classes == pytest.approx({"spheres": sd["n"], "spheroids": spheroids}), "levels do not count"
+    points = [repro_claims.Point(1.0), repro_claims.Point(1.5), repro_claims.Point(3.0), repro_claims.Point(0.5)]
+    scatters = repro_plan.point_scatters(table, "mixing_rate_per_s", points, 1e8)
+    assert scatters[points[0]] == pytest.approx(sd["n"])
+    assert scatters[points[1]] == pytest.approx(spheroids), "a quiet point keeps its class's scatter"
+    assert scatters[points[2]] == pytest.approx(sd["n"]), "a noisy point with 3 seeds takes its own"
+    assert scatters[points[3]] == pytest.approx(spheroids), "a point without seeds takes its class's"
+    only_spheres = table[table["sigma"] == 1.0]
+    without_class = repro_plan.point_scatters(only_spheres, "mixing_rate_per_s", points, 1e8)
+    assert without_class[points[3]] == pytest.approx(sd["n"]), "a class without runs takes the other's"
 
 
 @pytest.mark.parametrize("seeds", [(5, 5, 5), (3, 5, 9)])
@@ -297,3 +336,51 @@ def test_no_insertion_seed_is_one_of_the_decks_own_seeds():
     assert fixed, "the decks' own seeds were not found"
     assert not fixed & set(repro_jobs.SEEDS), fixed & set(repro_jobs.SEEDS)
     assert len(set(repro_jobs.SEEDS)) == len(repro_jobs.SEEDS)
+
+
+def test_the_planned_power_is_the_power_of_simulated_runs_with_each_points_own_scatter():
+    """claim_power with a scatter per point against the verdict test on simulated seeds: the spheroid contrast
+    (noisy spheres, quiet spheroids, more sphere seeds) and the rpm claim through verdicts.contrast itself
+    (per-bed differences of a noisy sphere pair with many beds and a quiet spheroid pair with few)."""
+    import numpy as np
+
+    from mk import repro_claims, repro_plan, verdicts
+    from postprocess.replicates import linear_contrast
+
+    rng = np.random.default_rng(4)
+    alpha, draws = 0.025, 2000
+    claim = next(c for c in repro_claims.claims() if c.name == "spheroids_mix_faster")
+    sd = {p: (0.2 if p.sigma == 1.0 else 0.05) for p, _ in claim.terms}
+    seeds = {p: (6 if p.sigma == 1.0 else 3) for p, _ in claim.terms}  # a power of about 0.44
+    means = [0.5 * claim.effect, 0.5 * claim.effect, -0.5 * claim.effect]
+    hits = 0
+    for _ in range(draws):
+        samples = [rng.normal(m, sd[p], seeds[p]) for m, (p, _) in zip(means, claim.terms, strict=True)]
+        hits += linear_contrast(samples, [w for _, w in claim.terms]).p_greater() < alpha
+    assert hits / draws == pytest.approx(repro_plan.claim_power(claim, sd, seeds, alpha), abs=0.03)
+
+    rpm = next(c for c in repro_claims.claims() if c.name == "rate_rises_with_rpm")
+    sd = {p: (0.2 if p.sigma == 1.0 else 0.04) for pair in rpm.terms for p in pair}
+    seeds = {p: (5 if p.sigma == 1.0 else 3) for pair in rpm.terms for p in pair}  # about 0.59
+    hits = 0
+    for _ in range(draws):
+        records = []
+        for high, low in rpm.terms:
+            for k in range(seeds[high]):
+                bed = rng.normal(-1.5, 0.3)  # beds differ far more than the speeds do
+                for point, shift in ((low, 0.0), (high, rpm.effect)):
+                    rate = math.exp(bed + shift + rng.normal(0.0, sd[point]))
+                    records.append(
+                        dict(
+                            sigma=point.sigma,
+                            paper_rpm=point.paper_rpm,
+                            D=point.paper_D / 2,
+                            E=1e8,
+                            bed=f"{k}",
+                            mixing_rate_per_s=rate,
+                        )
+                    )
+        found, counts = verdicts.contrast(rpm, pd.DataFrame(records), 1e8, "mixing_rate_per_s")
+        hits += found.p_greater() < alpha
+    assert counts == [5, 3]
+    assert hits / draws == pytest.approx(repro_plan.claim_power(rpm, sd, seeds, alpha), abs=0.03)
