@@ -4,7 +4,7 @@ the secondary claims' points (the energy claims' at the E chosen for them), then
 shapes once at the paper's 1 GPa, then (for a cluster) the rest of the paper's grid.
 
 Seeds per point (seed_allocation): each headline point starts at MIN_OWN_SEEDS seeds; then, one
-seed at a time, the point (or all the points of a paired claim together) that raises the
+seed at a time, the point (or the two points of a paired claim's pair, one bed) that raises the
 power of the claims still short of POWER the most per CPU second gets another, until every headline
 claim's "agrees" test reaches POWER at Holm's worst-case level ALPHA / 4, were the true contrast its
 effect of interest, or its points have all of repro_jobs.SEEDS. Each point has its own between-seed
