@@ -6,7 +6,9 @@ The measured values are np-1 CPU seconds per particle-step of a 1000-particle dr
   addon, sigma 1.5        4.3e-6  4.99e-6 at 5 MPa, times the ablation's 0.86 for 100 MPa
   addon, sigma 3          1.8 x sigma 1.5 (the drum bench, docs/bench/scene_bench_drum.csv)
 A shape without its own measurement takes the nearest measured sigma on its side of the sphere (an
-oblate sigma s costs as the prolate 1/s). `measured_costs` replaces them with the finished jobs' own.
+oblate sigma s costs as the prolate 1/s). `measured_costs` replaces them with the finished jobs' own, and
+adds an entry (model, sigma, E) per stiffness: the cost per particle-step depends on E too (the sigma 1.5
+runs took 6.4e-6 s at 5 MPa and 2.1e-6 s at 100 MPa, their softer beds touching more and deeper).
 """
 
 from __future__ import annotations
@@ -22,14 +24,17 @@ PER_PARTICLE_STEP = {
 }
 
 
-def per_particle_step(model: str, sigma: float, table: dict | None = None) -> float:
-    """CPU s per particle-step of (model, sigma): its own entry of the table, else the entry of the same
-    model whose elongation max(sigma, 1/sigma) is nearest; NaN for a model without any."""
+def per_particle_step(model: str, sigma: float, table: dict | None = None, E: float | None = None) -> float:
+    """CPU s per particle-step of (model, sigma) at E: the table's (model, sigma, E) entry, else its
+    (model, sigma) one, else that of the same model whose elongation max(sigma, 1/sigma) is nearest; NaN for
+    a model without any."""
     table = PER_PARTICLE_STEP if table is None else table
+    if E is not None and (model, sigma, E) in table:
+        return table[(model, sigma, E)]
     if (model, sigma) in table:
         return table[(model, sigma)]
     elongation = max(sigma, 1 / sigma)
-    same = [(abs(max(s, 1 / s) - elongation), cost) for (m, s), cost in table.items() if m == model]
+    same = [(abs(max(k[1], 1 / k[1]) - elongation), c) for k, c in table.items() if len(k) == 2 and k[0] == model]
     return min(same)[1] if same else math.nan
 
 
@@ -38,4 +43,4 @@ def estimated_cpu_s(job, table: dict | None = None) -> float:
     particle-step of its model and shape."""
     v = spec.job_values(job)
     steps = math.ceil(spec.simulated_seconds(job) / spec.time_step(v))
-    return v["N"] * steps * per_particle_step(str(v["model"]), float(v["sigma"]), table)
+    return v["N"] * steps * per_particle_step(str(v["model"]), float(v["sigma"]), table, float(v["E"]))

@@ -45,14 +45,32 @@ COST_PROBE = spec.REPO / "docs" / "repro" / "cost_probe.csv"
 
 def measured_costs(table: pd.DataFrame, probes: Path = COST_PROBE) -> dict:
     """cost.PER_PARTICLE_STEP with each (model, sigma) that a cost probe measured, then each that has
-    kept runs, replaced by those measurements (the kept runs' median)."""
+    kept runs, replaced by those measurements (the kept runs' median), and each (model, sigma, E) of the
+    kept runs (their median at that E). A probed shape without runs at an E gets its probe scaled by how
+    the cost per particle-step of the model's shapes that have runs at both E changed between the probe's
+    E and that E (the median ratio): it falls as E rises, since a smaller step moves the particles less."""
     measured = dict(cost.PER_PARTICLE_STEP)
-    if probes.exists():
-        for _, row in pd.read_csv(probes).iterrows():
-            measured[(row["model"], float(row["sigma"]))] = float(row["cpu_per_particle_step_s"])
+    probed = pd.read_csv(probes) if probes.exists() else pd.DataFrame()
+    for _, row in probed.iterrows():
+        measured[(row["model"], float(row["sigma"]))] = float(row["cpu_per_particle_step_s"])
     if len(table):
         for (model, sigma), rows in table.groupby(["model", "sigma"]):
             measured[(model, float(sigma))] = float(rows["cpu_per_particle_step_s"].median())
+        by_e = table.groupby(["model", "sigma", "E"])["cpu_per_particle_step_s"].median()
+        for (model, sigma, E), value in by_e.items():
+            measured[(model, float(sigma), float(E))] = float(value)
+        for _, row in probed.iterrows():
+            model, sigma, probe_E = row["model"], float(row["sigma"]), float(row["E"])
+            for E in sorted(set(table["E"])):
+                ratios = [
+                    by_e[(m, s, E)] / by_e[(m, s, probe_E)]
+                    for (m, s, e) in by_e.index
+                    if m == model and e == E and (m, s, probe_E) in by_e.index
+                ]
+                if ratios and (model, sigma, float(E)) not in measured:
+                    measured[(model, sigma, float(E))] = float(row["cpu_per_particle_step_s"]) * float(
+                        np.median(ratios)
+                    )
     return measured
 
 

@@ -34,6 +34,13 @@ def test_measured_costs_replace_the_defaults():
     assert cost.estimated_cpu_s(drum("sphere_addon", 1.0), measured) < cost.estimated_cpu_s(drum("sphere_addon", 1.0))
 
 
+def test_a_cost_measured_at_the_jobs_own_stiffness_comes_first():
+    table = {("addon", 1.5): 3.0, ("addon", 1.5, 1e8): 2.0}
+    assert cost.per_particle_step("addon", 1.5, table, 1e8) == 2.0
+    assert cost.per_particle_step("addon", 1.5, table, 5e6) == 3.0, "no run at 5 MPa: every E's"
+    assert cost.per_particle_step("addon", 0.75, table, 1e8) == 3.0, "another shape: the nearest one's, any E"
+
+
 def test_a_run_specification_knows_its_rotation_dt_fill_level_froude_number_and_cost():
     job = drum("addon", 1.5)
     assert job.rotation_s == pytest.approx(10.0) and job.dt == pytest.approx(1.45025e-05, rel=1e-5)

@@ -154,6 +154,13 @@ def test_the_cost_probe_measures_each_planned_shape_once(tmp_path):
         costs[("addon", 3.0)] == 2e-5
         and costs[("sphere_addon", 1.0)] == repro_plan.cost.PER_PARTICLE_STEP[("sphere_addon", 1.0)]
     )
+    # sigma 1.5's runs cost 0.4 as much per particle-step at 100 MPa as at the probe's 5 MPa: so does the probe
+    kept = pd.DataFrame(
+        [dict(model="addon", sigma=1.5, E=E, cpu_per_particle_step_s=c) for E, c in ((5e6, 5e-6), (1e8, 2e-6))]
+    )
+    costs = repro_plan.measured_costs(kept, probes)
+    assert costs[("addon", 3.0, 1e8)] == pytest.approx(0.4 * 2e-5) and costs[("addon", 1.5, 1e8)] == 2e-6
+    assert costs[("addon", 3.0, 5e6)] == pytest.approx(2e-5), "at the probe's own E: the probe"
 
 
 def test_the_list_runs_the_stiffness_check_first_and_the_paper_stiffness_last(tmp_path):
