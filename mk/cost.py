@@ -8,7 +8,7 @@ The measured values are np-1 CPU seconds per particle-step of a 1000-particle dr
 A shape without its own measurement takes the nearest measured sigma on its side of the sphere (an
 oblate sigma s costs as the prolate 1/s). `measured_costs` replaces them with the finished jobs' own, and
 adds an entry (model, sigma, E) per stiffness: the cost per particle-step depends on E too (the sigma 1.5
-runs took 6.4e-6 s at 5 MPa and 2.1e-6 s at 100 MPa, their softer beds touching more and deeper).
+runs took 6.4e-6 s at 5 MPa and 2.1e-6 s at 100 MPa).
 """
 
 from __future__ import annotations

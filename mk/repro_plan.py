@@ -48,7 +48,7 @@ def measured_costs(table: pd.DataFrame, probes: Path = COST_PROBE) -> dict:
     kept runs, replaced by those measurements (the kept runs' median), and each (model, sigma, E) of the
     kept runs (their median at that E). A probed shape without runs at an E gets its probe scaled by how
     the cost per particle-step of the model's shapes that have runs at both E changed between the probe's
-    E and that E (the median ratio): it falls as E rises, since a smaller step moves the particles less."""
+    E and that E (the median ratio; it falls as E rises)."""
     measured = dict(cost.PER_PARTICLE_STEP)
     probed = pd.read_csv(probes) if probes.exists() else pd.DataFrame()
     for _, row in probed.iterrows():
