@@ -131,10 +131,8 @@ def point_scatters(table: pd.DataFrame, rate: str, points, E: float) -> dict:
     for point in points:
         value = pooled[shape_class(point.sigma)]
         value = value if math.isfinite(value) else fallback
-        own = verdicts.log_values(verdicts.point_rows(table, point, E), rate) if len(table) else pd.Series(dtype=float)
-        if len(own) >= MIN_OWN_SEEDS:
-            value = max(value, float(own.std(ddof=1))) if math.isfinite(value) else float(own.std(ddof=1))
-        scatters[point] = value
+        own = verdicts.log_values(verdicts.point_rows(table, point, E), rate)
+        scatters[point] = float(np.fmax(value, own.std(ddof=1))) if len(own) >= MIN_OWN_SEEDS else value
     return scatters
 
 

@@ -190,7 +190,7 @@ def plan_text(kept: Path, table: pd.DataFrame, decided) -> str:
     ]
     mixing = decided.E[repro_claims.MIXING]
     points = repro_claims.minimal_points()
-    classes = repro_plan.class_scatter(table, decided.rate) if len(table) else {}
+    classes = repro_plan.class_scatter(table, decided.rate)
     measured = ", ".join(f"{name} {value:.3g}" for name, value in classes.items() if math.isfinite(value))
     if mixing is None:
         lines.append("- The minimal conclusive set joins the list once the stiffness check has chosen E.")

@@ -85,6 +85,10 @@ inline Shape makeShape(double a, double b, double c, double n1, double n2) {
   return s;
 }
 
+// One blockiness n1 = n2 off the quadric paths: the gauge is the flat norm ||s||_n1 (detail::flatNorm) and
+// the support function its dual norm (supportFunction).
+inline bool hasOneBlockiness(const Shape& shape) { return shape.path == ShapePath::GENERAL && shape.n1 == shape.n2; }
+
 // ---------------------------------------------------------------- pose
 // Ellipsoids (and spheres) also carry their world-frame quadric once withQuadric has run: the gauge is
 // H(X) = sqrt(y^T M y), y = X - centre, with M = R diag(a^-2, b^-2, c^-2) R^T, and the support function
@@ -310,8 +314,8 @@ inline ScaledGauge equalBlockinessGauge(const double s[3], double n, bool withHe
 
 inline ScaledGauge scaledGauge(const Shape& shape, const double s[3], bool withHessian) {
   if (shape.path != ShapePath::GENERAL) return euclideanGauge(s, withHessian);
-  return shape.n1 == shape.n2 ? equalBlockinessGauge(s, shape.n1, withHessian)
-                              : nestedGauge(s, shape.n1, shape.n2, withHessian);
+  return hasOneBlockiness(shape) ? equalBlockinessGauge(s, shape.n1, withHessian)
+                                 : nestedGauge(s, shape.n1, shape.n2, withHessian);
 }
 
 }  // namespace detail
@@ -371,7 +375,7 @@ inline FunctionEval evaluateShapeFunction(const Shape& shape, const Pose& pose, 
         for (int l = 0; l < 3; ++l) e.hessian.m[k][l] = (pose.quadric.m[k][l] - e.gradient[k] * e.gradient[l]) * inv;
     return e;
   }
-  if (shape.path == ShapePath::GENERAL && shape.n1 == shape.n2) return evaluateEqualBlockiness(shape, pose, X, withHessian);
+  if (hasOneBlockiness(shape)) return evaluateEqualBlockiness(shape, pose, X, withHessian);
   const bool sphere = shape.path == ShapePath::SPHERE;
   FunctionEval e = evaluateGaugeBody(shape, sphere ? X - pose.centre : toBody(pose, X), withHessian);
   e.value -= 1.0;

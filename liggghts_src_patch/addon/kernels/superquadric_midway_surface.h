@@ -46,13 +46,12 @@ inline Vec3 supportPoint(const Shape& shape, const Pose& pose, const Vec3& direc
 }
 
 namespace detail {
-// ||v||_q for the dual exponent q = n / (n - 1) of one blockiness n, at v / max|v_k|: x^q and the root by cube
-// and square roots for n = 3 (q = 3/2) and n = 4 (q = 4/3), else std::pow.
-inline double dualFlatNorm(const double v[3], double n) {
+// ||v||_q for the dual exponent q = n / (n - 1) of one blockiness n (Shape::dualN1), at v / max|v_k|: x^q and
+// the root by cube and square roots for n = 3 (q = 3/2) and n = 4 (q = 4/3), else std::pow.
+inline double dualFlatNorm(const double v[3], double n, double q) {
   const double m = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
   if (!(m > 0.0)) return 0.0;
   const int whole = wholeExponent(n);
-  const double q = n / (n - 1.0);
   double sum = 0.0;
   for (int k = 0; k < 3; ++k) {
     const double x = std::fabs(v[k]) / m;
@@ -69,10 +68,10 @@ inline double dualFlatNorm(const double v[3], double n) {
 // ||D R^T n||_q of the flat gauge ||D^-1 R^T (X - centre)||_n, D = diag(a, b, c), with no support point.
 inline double supportFunction(const Shape& shape, const Pose& pose, const Vec3& direction) {
   if (usesQuadric(shape, pose)) return std::sqrt(quadraticForm(pose.inverseQuadric, direction));
-  if (shape.path == ShapePath::GENERAL && shape.n1 == shape.n2) {
+  if (hasOneBlockiness(shape)) {
     const Vec3 u = transposeTimes(pose.rotation, direction);
     const double v[3] = {shape.a * u.x, shape.b * u.y, shape.c * u.z};
-    return detail::dualFlatNorm(v, shape.n1);
+    return detail::dualFlatNorm(v, shape.n1, shape.dualN1);
   }
   return dot(direction, supportPoint(shape, pose, direction) - pose.centre);
 }
