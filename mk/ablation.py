@@ -213,7 +213,7 @@ def probe_checkpoint(job: AblationJob, job_dir: Path) -> Path | None:
     }
     if not checkpoints:
         return None
-    middle = 0.5 * job.variables["revolutions"] * 60.0 / job.variables["rpm"] / joblist.run_dt(job_dir)
+    middle = 0.5 * spec.seconds_of(job.variables["revolutions"], job.variables["rpm"]) / joblist.run_dt(job_dir)
     return checkpoints[min(checkpoints, key=lambda step: (abs(step - middle), step))]
 
 
@@ -228,7 +228,8 @@ def probe_cost(job: AblationJob, job_dir: Path, scratch: Path, steps: int = PROB
     shutil.copy2(checkpoint, scratch)
     dt = joblist.run_dt(job_dir)
     end_s = (checkpoint_step(checkpoint) + steps - 0.5) * dt  # the deck rounds the rotation's steps up
-    variables = dict(job.variables, revolutions=end_s * job.variables["rpm"] / 60.0, checkpoint_every_s=2 * end_s)
+    revolutions = spec.revolutions_in(end_s, job.variables["rpm"])
+    variables = dict(job.variables, revolutions=revolutions, checkpoint_every_s=2 * end_s)
     joblist.run_deck(replace(job, variables=variables), scratch, 1)
     runs = joblist.rotate_runs(scratch / "log.liggghts")
     if not runs:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from mk import joblist, repro_claims, repro_jobs
+from mk import joblist, repro_claims, repro_jobs, spec
 
 PROBE_S = 0.5
 PROBE_E = 5e6
@@ -28,8 +28,8 @@ def probe(sigma: float, results: Path, np_ranks: int, binary: Path) -> dict:
     scratch = results / f"cost_probe_sigma{sigma:g}"
     shutil.rmtree(scratch, ignore_errors=True)
     scratch.mkdir(parents=True)
-    rpm = float(job.variables["rpm"])
-    short = replace(job, variables=dict(job.variables, revolutions=PROBE_S * rpm / 60, checkpoint_every_s=PROBE_S))
+    revolutions = spec.revolutions_in(PROBE_S, job.variables["rpm"])
+    short = replace(job, variables=dict(job.variables, revolutions=revolutions, checkpoint_every_s=PROBE_S))
     # the scratch folder sits beside the job list's beds, so the probe shares seed 1's bed with the jobs
     joblist.run_deck(short, scratch, np_ranks, binary=binary)
     runs = joblist.rotate_runs(scratch / "log.liggghts")

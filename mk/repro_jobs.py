@@ -23,7 +23,7 @@ from pathlib import Path
 import pandas as pd
 
 from mk import joblist
-from mk.spec import REPO, Job, fill_level, froude, rotation_s
+from mk.spec import REPO, Job, fill_level, froude, revolutions_in, rotation_s, seconds_of
 from postprocess.energy import steady_frames
 from postprocess.geometry import default_cell_size
 from postprocess.lacey import LaceyIndex
@@ -176,7 +176,7 @@ def run_until_reached(job: Job, job_dir: Path) -> Job | None:
     if (len(curve) and float(curve["lacey"].max()) >= REACHED) or end >= MAX_ROTATION_S - 1e-9:
         return None
     seconds = min(end + EXTEND_S, MAX_ROTATION_S)
-    return replace(job, variables=dict(job.variables, revolutions=seconds * float(job.variables["rpm"]) / 60.0))
+    return replace(job, variables=dict(job.variables, revolutions=revolutions_in(seconds, job.variables["rpm"])))
 
 
 # ---------------------------------------------------------------- the build a job list runs
@@ -253,7 +253,7 @@ def keep(job: Job, job_dir: Path, kept_root: Path) -> Path:
 
 def steady_window_s(rpm: float, rotation_s: float) -> tuple[float, float]:
     """The steady window in s of a rotation of rotation_s at rpm: STEADY_START_REVOLUTIONS to the end."""
-    return STEADY_START_REVOLUTIONS * 60 / rpm, rotation_s
+    return seconds_of(STEADY_START_REVOLUTIONS, rpm), rotation_s
 
 
 def paper_rpm(job: Job) -> float:
@@ -300,6 +300,6 @@ def analyse(job: Job, job_dir: Path, wall_time: float, build: str = "") -> dict:
         build=build,
         processor_grid=joblist.processor_grid(job_dir / "log.liggghts"),
         wall_time_s=wall_time,
-        rotation_s=float(summary["revolutions"]) * 60 / float(v["rpm"]),
+        rotation_s=seconds_of(summary["revolutions"], v["rpm"]),
         steady_frames=len(steady),
     )

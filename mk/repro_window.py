@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from mk import repro_analysis, repro_jobs
+from mk import repro_analysis, repro_jobs, spec
 from postprocess.energy import PAPER_WINDOW_S, KineticEnergy, steady_frames
 from postprocess.readers import read_frames
 from postprocess.velocity import VelocityField, sliding_layer, wall_slip
@@ -26,7 +26,7 @@ WINDOW_CHECK = repro_jobs.REPO / "docs" / "repro" / "window_check.csv"
 ENERGIES = ("mean_translational_energy_J", "mean_rotational_energy_J")
 WINDOWS = {
     "paper": lambda rpm: PAPER_WINDOW_S,
-    "repro": lambda rpm: repro_jobs.steady_window_s(rpm, repro_jobs.MIN_REVOLUTIONS * 60 / rpm),
+    "repro": lambda rpm: repro_jobs.steady_window_s(rpm, spec.seconds_of(repro_jobs.MIN_REVOLUTIONS, rpm)),
 }
 
 

@@ -115,11 +115,17 @@ def job_values(job: Job) -> dict:
     }
 
 
+def rayleigh_time(r_eq: float, sigma: float, E: float, nu: float, density: float) -> float:
+    """lib/shape.in's Rayleigh time: that of the smallest semi-axis of the equal-volume spheroid
+    (a = b = r_eq sigma^-1/3, c = sigma a)."""
+    a = r_eq * sigma ** (-1 / 3)
+    shear_modulus = E / (2 * (1 + nu))
+    return math.pi * min(a, sigma * a) * math.sqrt(density / shear_modulus) / (0.1631 * nu + 0.8766)
+
+
 def time_step(v: dict) -> float:
-    """lib/shape.in's dt: the user's, or dt_fraction x the Rayleigh time of the smallest semi-axis."""
-    a = v["r_eq"] * v["sigma"] ** (-1 / 3)
-    shear_modulus = v["E"] / (2 * (1 + v["nu"]))
-    rayleigh = math.pi * min(a, v["sigma"] * a) * math.sqrt(v["density"] / shear_modulus) / (0.1631 * v["nu"] + 0.8766)
+    """lib/shape.in's dt: the user's, or dt_fraction x the Rayleigh time."""
+    rayleigh = rayleigh_time(v["r_eq"], v["sigma"], v["E"], v["nu"], v["density"])
     return v["dt"] if v["dt"] > 0 else v["dt_fraction"] * rayleigh
 
 
@@ -132,7 +138,17 @@ def simulated_seconds(job: Job) -> float:
 
 def rotation_s(v: dict) -> float:
     """Seconds of rotation of a drum deck's -var values (revolutions at rpm)."""
-    return float(v["revolutions"]) * 60.0 / float(v["rpm"])
+    return seconds_of(v["revolutions"], v["rpm"])
+
+
+def seconds_of(revolutions: float, rpm: float) -> float:
+    """The time of `revolutions` turns at rpm."""
+    return float(revolutions) * 60.0 / float(rpm)
+
+
+def revolutions_in(seconds: float, rpm: float) -> float:
+    """The turns in `seconds` at rpm."""
+    return float(seconds) * float(rpm) / 60.0
 
 
 def fill_level(particles, diameter, length, r_eq=0.002):

@@ -2,10 +2,12 @@
 
 Each claim's primary contrast (mk/repro_claims.py), with the sign the paper gives it, is tested three
 ways at one-sided level ALPHA, with Holm's correction across the claims of its family:
-  agrees        the contrast is above zero on the paper's side (p of "<= 0", Holm-adjusted, < ALPHA);
-  disagrees     it is on the other side of zero (p of ">= 0" < ALPHA);
-  contradicted  it is smaller than the minimum effect of interest (p of ">= effect" < ALPHA) without
-                being on the other side: the paper's effect, if any, is too small to matter;
+  disagrees     the contrast is on the other side of zero from the paper's (p of ">= 0", Holm-adjusted,
+                < ALPHA);
+  contradicted  else its interval excludes the minimum effect of interest (p of ">= effect" < ALPHA): the
+                paper's effect, if any, is too small to matter (the verdict says when it is still shown
+                on the paper's side of zero);
+  agrees        else it is above zero on the paper's side (p of "<= 0" < ALPHA);
   inconclusive  none of these.
 The 95 % interval shown is over the insertion seeds (the scatter between beds), not a run's bootstrap.
 Power: of the "agrees" test at the Holm-corrected worst-case level ALPHA / m, were the true contrast
@@ -33,6 +35,7 @@ from postprocess.replicates import Contrast, holm, linear_contrast
 
 ALPHA = 0.025  # one-sided; a two-sided 95 % interval
 MIN_SEEDS = 2
+SMALL_BUT_ON_THE_PAPERS_SIDE = "contradicted (on the paper's side of zero, but below the effect of interest)"
 
 
 def point_rows(table: pd.DataFrame, point: Point, E: float) -> pd.DataFrame:
@@ -138,12 +141,12 @@ def verdict(row) -> str:
         return "none yet: its E is not decided"
     if not math.isfinite(row["p_agree"]):
         return f"none yet: seeds per term {row['seeds']} (at least {MIN_SEEDS} each)"
-    if row["p_agree_holm"] < ALPHA:
-        return "agrees, but smaller than the effect of interest" if row["p_small_holm"] < ALPHA else "agrees"
     if row["p_disagree_holm"] < ALPHA:
         return "disagrees"
     if row["p_small_holm"] < ALPHA:
-        return "contradicted"
+        return SMALL_BUT_ON_THE_PAPERS_SIDE if row["p_agree_holm"] < ALPHA else "contradicted"
+    if row["p_agree_holm"] < ALPHA:
+        return "agrees"
     return "inconclusive"
 
 

@@ -80,23 +80,34 @@ class Contrast:
         half = float(stats.t.ppf(0.5 + level / 2, self.dof) * self.standard_error)
         return Interval(self.estimate, self.estimate - half, self.estimate + half)
 
+    def _known(self) -> bool:
+        """Whether the test statistic is defined: some degrees of freedom and a finite standard error."""
+        return self.dof > 0 and np.isfinite(self.standard_error) and self.standard_error >= 0
+
     def p_greater(self, threshold: float = 0.0) -> float:
-        """One-sided p of H0: true value <= threshold (small: the value exceeds it)."""
-        if not (self.dof > 0 and self.standard_error > 0):
+        """One-sided p of H0: true value <= threshold (small: the value exceeds it). Samples without
+        scatter (standard error 0) decide it for certain."""
+        if not self._known():
             return float("nan")
+        if self.standard_error == 0:
+            return 0.0 if self.estimate > threshold else 1.0
         return float(stats.t.sf((self.estimate - threshold) / self.standard_error, self.dof))
 
     def p_less(self, threshold: float = 0.0) -> float:
         """One-sided p of H0: true value >= threshold (small: the value is below it)."""
-        if not (self.dof > 0 and self.standard_error > 0):
+        if not self._known():
             return float("nan")
+        if self.standard_error == 0:
+            return 0.0 if self.estimate < threshold else 1.0
         return float(stats.t.cdf((self.estimate - threshold) / self.standard_error, self.dof))
 
     def power(self, effect: float, alpha: float) -> float:
         """Power of the one-sided test p_greater(0) < alpha when the true value is `effect`, with this
         standard error and these degrees of freedom (noncentral t)."""
-        if not (self.dof > 0 and self.standard_error > 0):
+        if not self._known():
             return float("nan")
+        if self.standard_error == 0:
+            return 1.0 if effect > 0 else 0.0
         critical = stats.t.ppf(1 - alpha, self.dof)
         return float(stats.nct.sf(critical, self.dof, effect / self.standard_error))
 

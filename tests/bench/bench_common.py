@@ -1,5 +1,5 @@
 """Shared by contact_pareto.py and stability_map.py: run build/bench/contact_bench, attach the
-independent reference (tests/python/superquadric_reference.py) and each row's errors against it."""
+independent reference (tests/bench/superquadric_reference.py) and each row's errors against it."""
 
 import subprocess
 import sys
@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from superquadric_reference import REFERENCE_COLUMNS, compute_reference, particles
+
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-from superquadric_reference import REFERENCE_COLUMNS, compute_reference, particles  # noqa: E402
 
 BINARY = REPO / "build" / "bench" / "contact_bench"
 DOCS = REPO / "docs" / "bench"

@@ -5,7 +5,7 @@
 //   contact_bench stability [--repeats K] [--seed S] OUTDIR            stability map grid (issue B item 3)
 //
 // Writes OUTDIR/pairs.csv (the evaluated configuration of every pair, in the 24-column format of
-// tests/python/superquadric_reference.py, plus its parameters) and OUTDIR/results.csv (one row per pair,
+// tests/bench/superquadric_reference.py, plus its parameters) and OUTDIR/results.csv (one row per pair,
 // method, start and setting). The Python drivers (contact_pareto.py, stability_map.py) add the reference.
 //
 // Pairs: two identical superquadrics a = b, c = sigma a (equal volume for every sigma), n1 = n2 = n,

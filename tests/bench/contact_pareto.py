@@ -4,7 +4,7 @@
 
 Runs build/bench/contact_bench pareto (sigma 0.25-4, n 2-8, random orientations, overlaps 0.01-10 % of
 the smallest semi-axis, cold and warm starts, every tolerance / iteration-cap setting), computes the
-independent reference (tests/python/superquadric_reference.py) for every pair, and writes
+independent reference (tests/bench/superquadric_reference.py) for every pair, and writes
 DIR/contact_pareto.csv (one row per pair subset, method, start and setting) and DIR/contact_pareto.png (error
 against ns per contact). Prints the summary of the default settings. DIR defaults to docs/bench
 (with --quick, to the work directory under build/bench).

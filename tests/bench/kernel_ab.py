@@ -13,12 +13,10 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_common import run_benchmark  # noqa: E402
+from bench_common import run_benchmark
 
 
 def mean_costs(results) -> dict:

@@ -28,8 +28,7 @@ from pathlib import Path
 
 import pandas as pd
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import scene_bench  # noqa: E402
+import scene_bench
 
 # First match wins; the patterns are matched against perf's demangled symbol names (they also cover the
 # names of earlier builds, for --binary: contactGradient, boundingBoxesOverlap).

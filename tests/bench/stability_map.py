@@ -5,7 +5,7 @@
 Runs build/bench/contact_bench stability: every combination of sigma 0.1-10, n 2-10, overlap 0.01-20 % of
 the smallest semi-axis and a DEM step of 0.001-1 rad relative rotation (with 0.1 L per rad translation)
 before the warm start, K random orientations each; cold and warm starts, default settings. Against the
-independent reference (tests/python/superquadric_reference.py), every result is one of:
+independent reference (tests/bench/superquadric_reference.py), every result is one of:
 
   correct  the solver claims success and the overlap is within 0.1 %, the normal within 1e-3 rad;
   wrong    the solver claims success (stock: no fail flag) but misses the contact or is off by more;

@@ -36,7 +36,7 @@ import pandas as pd  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
-sys.path.insert(0, str(REPO))
+from mk import spec  # noqa: E402
 from postprocess.progress import read_progress  # noqa: E402
 
 COLLISION_DECK = REPO / "tests" / "decks" / "in.addon_oblique"
@@ -75,10 +75,8 @@ def semi_axes(sigma: float) -> tuple[float, float]:
 
 
 def rayleigh_time(sigma: float, E: float, nu: float, density: float) -> float:
-    """The Rayleigh time of the smallest semi-axis, the formula of inputs/lib/shape.in."""
-    r_min = min(semi_axes(sigma))
-    shear_modulus = E / (2.0 * (1.0 + nu))
-    return math.pi * r_min * math.sqrt(density / shear_modulus) / (0.1631 * nu + 0.8766)
+    """The decks' Rayleigh time (mk.spec, the formula of inputs/lib/shape.in) at this bench's r_eq."""
+    return spec.rayleigh_time(R_EQ, sigma, E, nu, density)
 
 
 def bounding_radius(sigma: float, n: float) -> float:

@@ -86,3 +86,11 @@ def test_pool_gives_count_mean_and_interval_per_point():
     assert pooled.loc["a", "rate_n"] == 3 and pooled.loc["a", "rate_mean"] == 2.0
     assert pooled.loc["a", "rate_ci95_high"] - 2.0 == pytest.approx(T_975[2] / math.sqrt(3), rel=1e-6)
     assert pooled.loc["b", "rate_n"] == 1 and math.isnan(pooled.loc["b", "rate_ci95_low"])
+
+
+def test_a_contrast_without_scatter_decides_its_one_sided_tests_for_certain():
+    contrast = linear_contrast([[2.0, 2.0, 2.0], [1.0, 1.0]], [1.0, -1.0])
+    assert contrast.standard_error == 0.0
+    assert contrast.p_greater(0.0) == 0.0 and contrast.p_greater(1.5) == 1.0
+    assert contrast.p_less(1.5) == 0.0 and contrast.p_less(0.5) == 1.0
+    assert contrast.power(0.2, 0.025) == 1.0

@@ -54,6 +54,20 @@ def test_a_clear_contrast_agrees_disagrees_or_is_shown_too_small(ratio, verdict)
     assert row["ratio_ci95_low"] < ratio < row["ratio_ci95_high"]
 
 
+def test_a_contrast_shown_on_the_papers_side_but_below_the_effect_of_interest_is_contradicted():
+    # 5 % faster at a 0.5 % scatter: the direction is sure, the 20 % effect is excluded by the interval
+    row = verdicts.verdict_table([SPHEROIDS], faster(1.05, scatter=0.005, seeds=6), BOTH, RATE).iloc[0]
+    assert row["ratio_ci95_low"] > 1.0 and row["ratio_ci95_high"] < 1.2
+    assert row["verdict"] == verdicts.SMALL_BUT_ON_THE_PAPERS_SIDE
+    assert row["verdict"].startswith("contradicted")
+
+
+def test_seeds_without_scatter_still_give_a_verdict():
+    row = verdicts.verdict_table([SPHEROIDS], faster(1.5, scatter=0.0), BOTH, RATE).iloc[0]
+    assert row["verdict"] == "agrees"
+    assert row["ratio_ci95_low"] == pytest.approx(1.5) and row["power"] == 1.0
+
+
 def test_a_contrast_with_wide_scatter_is_inconclusive_and_says_how_little_power_it_had():
     row = verdicts.verdict_table([SPHEROIDS], faster(1.1, scatter=0.4, seeds=3), BOTH, RATE).iloc[0]
     assert row["verdict"] == "inconclusive"
