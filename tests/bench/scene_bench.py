@@ -33,6 +33,8 @@ split into Pair and the rest. A script that prints numbers, not a test.
 from __future__ import annotations
 
 import argparse
+import functools
+import hashlib
 import os
 import re
 import statistics
@@ -48,6 +50,11 @@ LIGGGHTS = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
 DRUM_CACHE = REPO / "build" / "bench" / "scene_drum"
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SECTION = re.compile(r"^(Pair|Neigh|Comm|Outpt|Other|Modify)\s+time \(%\) = ([0-9.eE+-]+)", re.M)
+# The add-on's solver summary at exit (superquadric_midway_run_checks.h), over the whole invocation
+PAIR_SUMMARY = re.compile(
+    r"surface superquadric/midway, pairs \(sum over \d+ ranks\): (\d+) closed-form sphere solves, (\d+) pre-screen "
+    r"rejections, (\d+) cold solves .*?, (\d+) warm solves .*?, (\d+) culled pairs"
+)
 DRUM = dict(D=0.1, L=0.02, mesh=REPO / "meshes" / "drum_D100_L20_shell.stl", E=1e7, rpm=30)
 # Targets of the tracker issue "Speed against accuracy, stability where methods fail, add-on against stock".
 TARGET_SPHERE_RATIO = 1.2  # add-on sigma 1 / stock atom_style sphere, at most
@@ -81,12 +88,13 @@ def run_deck(deck: str, variables: dict, np_: int, cwd: str, binary: Path = LIGG
 
 def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: Path = LIGGGHTS) -> Path:
     """The directory holding a settled drum bed for this model, sigma, n, wall and build (filled once, then
-    reused; a restart file holds the contact history in its build's layout)."""
+    reused; a restart file holds the contact history in its build's layout, so each binary, named by its
+    content, has its own)."""
     out = DRUM_CACHE / (
         f"{model}_sigma{sigma:g}_N{args.N}_dt{args.dt_fraction:g}"
         + (f"_n{n:g}" if n != 2 else "")
         + (f"_{wall}" if wall != "mesh" else "")
-        + ("_baseline" if binary != LIGGGHTS else "")
+        + f"_{binary_id(binary)}"
     )
     if not (out / "settled.restart").exists():
         out.mkdir(parents=True, exist_ok=True)
@@ -113,6 +121,12 @@ def prepared_drum(model: str, sigma: float, n: float, wall: str, args, binary: P
             binary,
         )
     return out
+
+
+@functools.cache
+def binary_id(binary: Path) -> str:
+    """The first 12 hex digits of the binary's SHA-256."""
+    return hashlib.sha256(binary.read_bytes()).hexdigest()[:12]
 
 
 def rotation_variables(
@@ -206,7 +220,22 @@ def run_scene(
     )
     for name in ("pair", "neigh", "comm", "other"):
         row[f"{name}_fraction"] = sections.get(name, float("nan")) / float(seconds)
+    row.update(solve_counts(stdout, particle_steps if scene == "drum" else float("nan")))
     return row
+
+
+def solve_counts(stdout: str, particle_steps: float) -> dict:
+    """The add-on's pair visits per particle-step of the timed stage, from its solver summary: exact solves
+    (closed-form, cold and warm), pre-screen rejections and culled pairs. The drum's timed run is its whole
+    invocation; a pour's summary also covers its fill, so it gets NaN, as do models without the summary."""
+    found = PAIR_SUMMARY.search(stdout)
+    closed, prescreened, cold, warm, culled = (int(v) for v in found.groups()) if found else (0,) * 5
+    scale = 1.0 / particle_steps if found else float("nan")
+    return dict(
+        exact_solves_per_particle_step=(closed + cold + warm) * scale,
+        prescreened_per_particle_step=prescreened * scale,
+        culled_per_particle_step=culled * scale,
+    )
 
 
 def verdict(value: float, target: float, at_most: bool) -> str:

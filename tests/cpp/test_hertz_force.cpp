@@ -37,6 +37,21 @@ TEST(Hertz, DampingIsCnTimesCriticalDampingOfTheTangentStiffness) {
   EXPECT_EQ(hertzDampingForce(0.1, mstar, Estar, Rstar, 0.0, vn), 0.0);
 }
 
+TEST(Hertz, RadiusWeightIsTheRatioOfThePotentialsPartialDerivatives) {
+  // U = 8/15 E* sqrt(R*) delta^2.5; w = (dU/dR*) / (dU/ddelta), both by central differences, to 1e-7 relative
+  const double Estar = 5e8;
+  const auto U = [&](double R, double d) { return 8.0 / 15.0 * Estar * std::sqrt(R) * std::pow(d, 2.5); };
+  for (double Rstar : {1e-4, 1e-3, 2e-2})
+    for (double delta : {1e-8, 3e-6, 1e-4}) {
+      const double hR = 1e-6 * Rstar, hd = 1e-6 * delta;
+      const double dUdR = (U(Rstar + hR, delta) - U(Rstar - hR, delta)) / (2 * hR);
+      const double dUdd = (U(Rstar, delta + hd) - U(Rstar, delta - hd)) / (2 * hd);
+      EXPECT_NEAR(hertzRadiusWeight(delta, Rstar), dUdR / dUdd, 1e-7 * dUdR / dUdd) << Rstar << " " << delta;
+      // and dU/ddelta is the elastic force
+      EXPECT_NEAR(dUdd, hertzElasticForce(Estar, Rstar, delta), 1e-7 * dUdd);
+    }
+}
+
 TEST(Hertz, ParameterValidationNamesTheBadValue) {
   EXPECT_EQ(validateYoungsModulus(1e9), "");
   EXPECT_EQ(validatePoissonsRatio(0.5), "");

@@ -104,6 +104,17 @@ def test_restart_of_an_older_history_layout_is_refused(liggghts, tmp_path):
     assert "saved simulation state used different contact history model - can not restart" in proc.stdout
 
 
+def test_restart_of_a_history_layout_with_as_many_values_is_refused_by_its_layout(liggghts, tmp_path):
+    # tests/decks/pair_history_layout_v2.restart: the same stage 1, written by the build whose history had
+    # today's 22 surface values but unversioned states (1 apart, 2 touching); stock's check, which compares
+    # the number of values only, lets it through, and the surface model's layout check refuses it
+    proc = liggghts(RESTART_DECK, check=False, stage=2, restart=DECKS / "pair_history_layout_v2.restart")
+    assert proc.returncode != 0
+    assert "different contact history model" not in proc.stdout
+    assert "the contact history holds state 2, which is not of layout 3" in proc.stdout
+    assert "written by another build of the add-on (one whose history had no layout number)" in proc.stdout
+
+
 def test_restart_midway_second_half_on_two_ranks_reproduces_uninterrupted_run(liggghts, tmp_path):
     # The same, the second invocation on np 2 (processors * 1 1: the contact straddles the rank boundary
     # x = 0), which needs `communicate single vel yes` re-issued after read_restart.

@@ -104,3 +104,20 @@ def test_addon_matches_the_reference_to_1e_8(quick_run):
     assert not addon["missing"].any(), addon[addon["missing"]]
     for column in ERROR_COLUMNS:
         assert addon[column].max() < 1e-8, f"add-on {column} up to {addon[column].max():.2e}"
+
+
+def test_scene_bench_reads_the_solve_counts_from_the_solver_summary():
+    # a summary line of a kept repro run (build a8f3a491e768), 1e9 particle-steps assumed
+    import scene_bench
+
+    line = (
+        "surface superquadric/midway, pairs (sum over 2 ranks): 0 closed-form sphere solves, 491713001 pre-screen "
+        "rejections, 119541 cold solves (mean 2.49 Newton iterations), 1945225877 warm solves (mean 1.01), 449 "
+        "line-searched and 0 bisection fallbacks, 0 failures (0 of touching pairs, history kept), "
+        "6040858065 culled pairs"
+    )
+    counts = scene_bench.solve_counts(f"Loop time ...\n{line}\n", 1e9)
+    assert counts["exact_solves_per_particle_step"] == pytest.approx((119541 + 1945225877) / 1e9)
+    assert counts["prescreened_per_particle_step"] == pytest.approx(0.491713001)
+    assert counts["culled_per_particle_step"] == pytest.approx(6.040858065)
+    assert all(v != v for v in scene_bench.solve_counts("stock model, no summary", 1e9).values())  # NaN

@@ -23,8 +23,7 @@ namespace sqmidway {
 // The largest distance of the particle's points from its centre, bounded above: max(a, b, c) for an
 // ellipsoid (blockiness 2 as makeShape judges it), the corner of the box for a blocky shape.
 inline double largestExtent(double a, double b, double c, double n1, double n2) {
-  const double tol = 1e-12;  // makeShape's
-  if (std::fabs(n1 - 2.0) <= tol && std::fabs(n2 - 2.0) <= tol) return std::max({a, b, c});
+  if (isQuadric(n1, n2)) return std::max({a, b, c});
   return std::sqrt(a * a + b * b + c * c);
 }
 inline double largestExtent(const Shape& shape) {

@@ -20,6 +20,11 @@ inline double hertzElasticForce(double Estar, double Rstar, double overlap) {
   return overlap > 0.0 ? (4.0 / 3.0) * Estar * std::sqrt(Rstar) * overlap * std::sqrt(overlap) : 0.0;
 }
 
+// The weight w = (dU/dR*) / (dU/ddelta) of the Hertz energy U = 8/15 E* sqrt(R*) delta^2.5: delta / (5 R*).
+// The energy-consistent force per unit normal force is -grad(delta + w R*) with w held fixed
+// (ContactCapabilities::normal_radius_weight, patches/0010).
+inline double hertzRadiusWeight(double overlap, double Rstar) { return overlap / (5.0 * Rstar); }
+
 // F_dn = -C_n sqrt(8 m* E* sqrt(R* delta)) v_n: C_n times the critical damping 2 sqrt(m* k) of the Hertz
 // tangent stiffness k = 2 E* sqrt(R* delta). v_n = (v_j - v_i) . normal, negative while approaching, so
 // the damping adds to the repulsion then. Repulsive total: F_cn + F_dn.

@@ -71,11 +71,18 @@ inline std::string validateShape(double a, double b, double c, double n1, double
   return msg.str();
 }
 
+// Blockiness within this of 2 is a quadric, axes within it (relative) are equal: exact comparisons up to
+// round-off, so 1.999 stays GENERAL.
+constexpr double SHAPE_TOLERANCE = 1e-12;
+inline bool isQuadric(double n1, double n2) {
+  return std::fabs(n1 - 2.0) <= SHAPE_TOLERANCE && std::fabs(n2 - 2.0) <= SHAPE_TOLERANCE;
+}
+
 inline Shape makeShape(double a, double b, double c, double n1, double n2) {
   Shape s;
   s.a = a; s.b = b; s.c = c; s.n1 = n1; s.n2 = n2;
-  const double tol = 1e-12;  // exact comparisons up to round-off: 1.999 stays GENERAL
-  const bool quadric = std::fabs(n1 - 2.0) <= tol && std::fabs(n2 - 2.0) <= tol;
+  const double tol = SHAPE_TOLERANCE;
+  const bool quadric = isQuadric(n1, n2);
   const bool equalAxes = std::fabs(a - b) <= tol * a && std::fabs(a - c) <= tol * a;
   s.path = quadric ? (equalAxes ? ShapePath::SPHERE : ShapePath::ELLIPSOID) : ShapePath::GENERAL;
   if (quadric) { s.n1 = 2.0; s.n2 = 2.0; }

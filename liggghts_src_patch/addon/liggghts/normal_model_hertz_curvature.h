@@ -12,9 +12,10 @@
 
    Capabilities (set in the constructor): normal_uses_curvature_reff (the
    surface model sets sidata.reff to the curvature R*, which the rolling models
-   after this one read too) and normal_potential_exponent_ratio = 5 (b/a of
-   U = 8/15 E* R*^(1/2) delta^(5/2): the surface model supplies the gradient of
-   U per unit force when its energyConsistent is on).
+   after this one read too) and normal_radius_weight = sqmidway::hertzRadiusWeight
+   (w = (dU/dR*)/(dU/ddelta) = delta/(5 R*) of U = 8/15 E* R*^(1/2) delta^(5/2):
+   the surface model supplies the gradient of U per unit force when its
+   energyConsistent is on).
 
    Properties: youngsModulus (E, finite and > 0), poissonsRatio (nu in
    (-1, 0.5]) (peratomtype), coefficientNormalDamping (peratomtypepair, C_n
@@ -64,7 +65,7 @@ namespace ContactModels
       NormalModelBase(lmp, hsetup, c), Geff(NULL), tangential_damping(true), limitForce(false)
     {
       c->capabilities.normal_uses_curvature_reff = true;
-      c->capabilities.normal_potential_exponent_ratio = 5.0;  // U = 8/15 E* R*^(1/2) delta^(5/2)
+      c->capabilities.normal_radius_weight = sqmidway::hertzRadiusWeight;
     }
 
     void registerSettings(Settings & settings)

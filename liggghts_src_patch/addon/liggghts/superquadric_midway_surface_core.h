@@ -34,7 +34,7 @@ namespace ContactModels
         SurfaceModelBase(lmp, hsetup, cmb), own_begin(-1), own_end(-1), history_end(-1),
         wallModel(dynamic_cast<FixWallGran *>(hsetup) != NULL), warned_failure(false), cache(&own_cache),
         curvatureCapFactor(sqmidway::SolverSettings{}.curvatureCapFactor), energyConsistent(true),
-        separationCulling(true), reffIsCurvature(false), potentialExponentRatio(0.0)
+        separationCulling(true), reffIsCurvature(false), radiusWeight(NULL)
     {
       if (!atom->superquadric_flag)
         error->one(FLERR, "surface superquadric/midway needs atom_style superquadric or superquadric/midway");
@@ -98,7 +98,8 @@ namespace ContactModels
     bool energyConsistent;
     bool separationCulling;
     bool reffIsCurvature;  // the normal model takes sidata.reff to be the curvature R*
-    double potentialExponentRatio;  // b/a of the normal model's potential with energyConsistent on; 0: no gradient
+    // the normal model's w(delta, R*) of its potential (ContactCapabilities) with energyConsistent on; NULL: no gradient
+    double (*radiusWeight)(double overlap, double reff);
   };
 }
 }

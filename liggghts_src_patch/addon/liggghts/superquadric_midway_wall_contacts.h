@@ -69,9 +69,8 @@ namespace ContactModels
       curvature.radius_j = 0.0;
       curvature.gradient_valid = false;
       sqmidway::WallGradient g;
-      if (contact && potentialExponentRatio > 0.0 &&
-          sqmidway::wallPotentialGradient(shape, pose, w, w.overlap / (potentialExponentRatio * w.effectiveRadius),
-                                          solver, g)) {
+      if (contact && radiusWeight &&
+          sqmidway::wallPotentialGradient(shape, pose, w, radiusWeight(w.overlap, w.effectiveRadius), solver, g)) {
         curvature.gradient_valid = true;
         put(-1.0 * g.centre, &curvature.gradient[0]);
         put(-1.0 * g.rotation, &curvature.gradient[3]);

@@ -20,10 +20,10 @@
                     radius_j = the capped local radii R_i, R_j of sidata.i and
                     sidata.j at their surface points (wall: R_i, and 0), for
                     rolling_friction cdt/curvature (eq. 9); with energyConsistent
-                    on and a normal model that declares its potential
-                    (ContactCapabilities::normal_potential_exponent_ratio b/a), the
+                    on and a normal model that supplies the weight of its potential
+                    (ContactCapabilities::normal_radius_weight, w(delta, R*)), the
                     force on i and the torques on i and j per unit normal force,
-                    -grad(delta + delta/((b/a) R*) R*), which hertz/curvature applies
+                    -grad(delta + w R*), which hertz/curvature applies
                     instead of F_n en at contact_point), reff (curvature.reff if
                     the normal model declares normal_uses_curvature_reff, else the
                     volume-equivalent R* = radi radj/(radi+radj), wall: radi, i.e.
@@ -36,13 +36,15 @@
                     history values = 0 (what surfacesClose does for spheres)
      per particle:  shape, pose and solver counts in sqmidway::ParticleCache
                     (atom_style superquadric/midway's, else its own)
-     history: sqmidway_warm (state: 0 none, 1 apart, 2 touching; offset
-              x/y/z, mu; last separating box axis + 1; the change of offset
-              and mu over the last step, to extrapolate): the midway point of
-              the previous step, relative to the centre of the particle
-              with the lower tag, so both ranks and both orders of a pair
-              solve the same problem; a touching pair skips the pre-screens;
-              pairs: sqmidway_cull_* (a SeparationCertificate of an apart pair,
+     history (pairs only, layout 3; a wall contact keeps none):
+              sqmidway_warm (state: 0 none, 31 apart, 32 touching, i.e.
+              10 x layout + kind, checked on every read; offset x/y/z, mu;
+              last separating box axis + 1; the change of offset and mu over
+              the last step, to extrapolate): the midway point of the
+              previous step, relative to the centre of the particle with the
+              lower tag, so both ranks and both orders of a pair solve the
+              same problem; a touching pair skips the pre-screens;
+              sqmidway_cull_* (a SeparationCertificate of an apart pair,
               superquadric_midway_culling.h). Only state kept from step to
               step: what one step computes for the next models is in curvature.
    Capabilities (ContactCapabilities, set in the constructor):
@@ -100,8 +102,11 @@ namespace ContactModels
     // The warm-start history: a state, the midway point (offset x/y/z, mu) and the last separating box axis + 1.
     enum { WARM_STATE = 0, WARM_X, WARM_Y, WARM_Z, WARM_MU, WARM_AXIS, WARM_DX, WARM_DY, WARM_DZ, WARM_DMU };
     // NONE: a new pair or a failed solve; APART: not touching, the other models' history cleared (a
-    // midway point if WARM_MU > 0); TOUCHING: in contact at the stored midway point.
-    enum { STATE_NONE = 0, STATE_APART = 1, STATE_TOUCHING = 2 };
+    // midway point if WARM_MU > 0); TOUCHING: in contact at the stored midway point. The states carry the
+    // layout of the history (HISTORY_LAYOUT, 3: the warm start and the certificate), so that a restart
+    // file of another layout with the same number of values is refused, not misread.
+    enum { HISTORY_LAYOUT = 3 };
+    enum { STATE_NONE = 0, STATE_APART = 10 * HISTORY_LAYOUT + 1, STATE_TOUCHING = 10 * HISTORY_LAYOUT + 2 };
     enum { WARM_VALUES = WARM_DMU + 1 };
     int warm_offset;
     int certificate_offset;  // pairs: a SeparationCertificate of an apart pair (superquadric_midway_culling.h)
@@ -112,24 +117,20 @@ namespace ContactModels
     SurfaceModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * cmb) :
         SqmidwayWallContacts(lmp, hsetup, cmb), inPass(false)
     {
-      warm_offset = hsetup->add_history_value("sqmidway_warm", "0");
-      hsetup->add_history_value("sqmidway_wx", "0");
-      hsetup->add_history_value("sqmidway_wy", "0");
-      hsetup->add_history_value("sqmidway_wz", "0");
-      hsetup->add_history_value("sqmidway_mu", "0");
-      hsetup->add_history_value("sqmidway_axis", "0");
-      for (const char * name : {"sqmidway_dwx", "sqmidway_dwy", "sqmidway_dwz", "sqmidway_dmu"})
-        hsetup->add_history_value(name, "0");
-      certificate_offset = -1;  // walls keep no certificate
+      warm_offset = certificate_offset = -1;  // a wall contact keeps nothing from step to step
       if (!wallModel) {
+        warm_offset = hsetup->add_history_value("sqmidway_warm", "0");
+        for (const char * name : {"sqmidway_wx", "sqmidway_wy", "sqmidway_wz", "sqmidway_mu", "sqmidway_axis",
+                                  "sqmidway_dwx", "sqmidway_dwy", "sqmidway_dwz", "sqmidway_dmu"})
+          hsetup->add_history_value(name, "0");
         certificate_offset = hsetup->add_history_value("sqmidway_cull_margin", "0");
         for (int k = 1; k < sqmidway::CERTIFICATE_VALUES; ++k)
           hsetup->add_history_value(("sqmidway_cull_" + std::to_string(k)).c_str(), "0");
+        own_begin = warm_offset;
+        own_end = certificate_offset + sqmidway::CERTIFICATE_VALUES;
+        if (certificate_offset != warm_offset + WARM_VALUES)
+          error->one(FLERR, "surface superquadric/midway: its history values are not contiguous");
       }
-      own_begin = warm_offset;
-      own_end = wallModel ? warm_offset + WARM_VALUES : certificate_offset + sqmidway::CERTIFICATE_VALUES;
-      if (!wallModel && certificate_offset != warm_offset + WARM_VALUES)
-        error->one(FLERR, "surface superquadric/midway: its history values are not contiguous");
       cmb->capabilities.surface_resolves_primitive_walls = true;
       cmb->capabilities.surface_resolves_mesh_triangles = true;
       cmb->capabilities.surface_supplies_curvature = true;
@@ -153,7 +154,7 @@ namespace ContactModels
       // All models have registered their history and declared their capabilities by now (constructors run
       // before postSettings).
       reffIsCurvature = cmb->capabilities.normal_uses_curvature_reff;
-      potentialExponentRatio = energyConsistent ? cmb->capabilities.normal_potential_exponent_ratio : 0.0;
+      radiusWeight = energyConsistent ? cmb->capabilities.normal_radius_weight : NULL;
       if (PairGran * pair = dynamic_cast<PairGran *>(hsetup)) history_end = pair->dnum_pair();
       else if (FixWallGran * wall = dynamic_cast<FixWallGran *>(hsetup)) history_end = wall->dnum();
       const std::string bad = sqmidway::validateCurvatureCapFactor(curvatureCapFactor);
@@ -174,6 +175,7 @@ namespace ContactModels
       const int a = iFirst ? sidata.i : sidata.j, b = iFirst ? sidata.j : sidata.i;
       if (!inPass) cache->reserve(atom->nmax);  // no reallocation below: shapeOf's references stay valid
       const double state = hist ? hist[warm_offset + WARM_STATE] : STATE_NONE;
+      if (state != STATE_NONE && state != STATE_APART && state != STATE_TOUCHING) refuseHistoryLayout(state);
       if (separationCulling && hist && state == STATE_APART && stillApart(a, b, &hist[certificate_offset])) {
         ++diag.culled;  // the certificate proves the pair apart: its history stays as the pre-screen left it
         recordSolve(sidata.i, 0, 0, false);
@@ -188,12 +190,12 @@ namespace ContactModels
       sqmidway::MidwayPoint warm;
       warm.mu = 0.0;  // no midway point unless the history has one
       if (hist) {
-        if (state > 0.5) {
+        if (state != STATE_NONE) {
           warm.offsetFromCentreI = sqmidway::Vec3{hist[warm_offset + WARM_X], hist[warm_offset + WARM_Y], hist[warm_offset + WARM_Z]};
           warm.mu = hist[warm_offset + WARM_MU];
           warm.offsetChange = sqmidway::Vec3{hist[warm_offset + WARM_DX], hist[warm_offset + WARM_DY], hist[warm_offset + WARM_DZ]};
           warm.muChange = hist[warm_offset + WARM_DMU];
-          warm.touching = state > 1.5;
+          warm.touching = state == STATE_TOUCHING;
         }
         warm.separatingAxis = static_cast<int>(hist[warm_offset + WARM_AXIS]) - 1;
       }
@@ -248,11 +250,11 @@ namespace ContactModels
       curvature.radius_j = iFirst ? c.radiusJ : c.radiusI;
       curvature.gradient_valid = false;
       sqmidway::RigidGradient g;
-      // A potential U = k R*^a delta^b (Hertz: a = 1/2, b = 5/2): -grad U = -F_n grad(delta + delta/((b/a) R*) R*),
-      // F_n = dU/d(delta). Per unit F_n, in sidata's order of i and j.
-      if (potentialExponentRatio > 0.0 &&
-          sqmidway::potentialGradient(shapeA, poseA, shapeB, poseB, c,
-                                      c.overlap / (potentialExponentRatio * c.effectiveRadius), solver, g)) {
+      // A potential U(delta, R*): -grad U = -F_n grad(delta + w R*), F_n = dU/d(delta), w = (dU/dR*) / F_n from the
+      // normal model. Per unit F_n, in sidata's order of i and j.
+      if (radiusWeight &&
+          sqmidway::potentialGradient(shapeA, poseA, shapeB, poseB, c, radiusWeight(c.overlap, c.effectiveRadius),
+                                      solver, g)) {
         curvature.gradient_valid = true;
         put(-1.0 * (iFirst ? g.centreI : g.centreJ), &curvature.gradient[0]);
         put(-1.0 * (iFirst ? g.rotationI : g.rotationJ), &curvature.gradient[3]);
@@ -315,6 +317,22 @@ namespace ContactModels
       return sqmidway::stillSeparated(sqmidway::loadCertificate(certificate), offset,
                                       sqmidway::unitQuaternion(atom->quaternion[a]),
                                       sqmidway::unitQuaternion(atom->quaternion[b]), extentA, extentB);
+    }
+
+    // A state that no layout-3 history holds: a restart file written by an older build (whose states were 1
+    // and 2) with as many history values, which stock's check of their number lets through.
+    void refuseHistoryLayout(double state)
+    {
+      const int layout = static_cast<int>(state) / 10;
+      char written[80];
+      if (layout > 0) snprintf(written, sizeof written, "of layout %d", layout);
+      else snprintf(written, sizeof written, "whose history had no layout number");
+      char msg[500];
+      snprintf(msg, sizeof msg, "surface superquadric/midway: the contact history holds state %g, which is not "
+               "of layout %d: the restart file was written by another build of the add-on (one %s). Continue "
+               "it with that build, or start from a data file (write_data, read_data), which keeps no contact "
+               "history", state, int(HISTORY_LAYOUT), written);
+      error->one(FLERR, msg);
     }
 
     // A pair that does not touch: the other models' history restarts from zero, and the contact flag is
