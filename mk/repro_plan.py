@@ -166,6 +166,8 @@ def claim_power(claim, scatter, seeds, alpha: float) -> float:
         terms = [(w**2 * sd(point) ** 2, count(point)) for point, w in claim.terms]
     parts = [(wv / n, n) for wv, n in terms]  # each term's share of the contrast's variance
     variance = sum(part for part, _ in parts)
+    if variance == 0:
+        return Contrast(0.0, 0.0, math.inf).power(claim.effect, alpha)  # no scatter: the test cannot miss
     dof = variance**2 / sum(part**2 / (n - 1) for part, n in parts)
     return Contrast(0.0, math.sqrt(variance), dof).power(claim.effect, alpha)
 

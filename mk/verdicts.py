@@ -4,7 +4,7 @@ Each claim's primary contrast (mk/repro_claims.py), with the sign the paper give
 ways at one-sided level ALPHA, with Holm's correction across the claims of its family:
   disagrees     the contrast is on the other side of zero from the paper's (p of ">= 0", Holm-adjusted,
                 < ALPHA);
-  contradicted  else its interval excludes the minimum effect of interest (p of ">= effect" < ALPHA): the
+  contradicted  else it is shown below the minimum effect of interest (p of ">= effect" < ALPHA): the
                 paper's effect, if any, is too small to matter (the verdict says when it is still shown
                 on the paper's side of zero);
   agrees        else it is above zero on the paper's side (p of "<= 0" < ALPHA);

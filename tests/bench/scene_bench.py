@@ -11,9 +11,11 @@ Comm / Other breakdown):
   floor, with short fill and settle times; the settle stage is timed. The box width grows as
   sqrt(N / 1000) from 3 cm, so the bed is as deep at any N.
 - drum: inputs/in.drum_periodic in the D = 100 mm, L = 20 mm periodic slice (meshes/
-  drum_D100_L20_shell.stl), E = 10 MPa so that the preparation stays short. Per model and sigma
-  a bed is filled and settled once (untimed, cached under build/bench/scene_drum/); each timed run
-  restarts from it and rotates the drum for --rotate seconds at 30 rpm.
+  drum_D100_L20_shell.stl), E = 10 MPa so that the preparation stays short. Per model, sigma and
+  binary a bed is filled and settled once (untimed, cached under build/bench/scene_drum/); each timed
+  run restarts from it and rotates the drum for --rotate seconds at 30 rpm, in one `run`. Add-on
+  drum rows also give the exact solves, pre-screen rejections and culled pairs per particle-step from
+  the solver summary (np 1: at np > 1 a pair across two ranks may count on both).
 Models: `sphere` (stock atom_style sphere, sigma 1 only), `sphere_addon` (the add-on's laws on
 atom_style sphere, sigma 1 only: with `addon` at sigma 1.5, the ellipsoid-over-sphere ratio),
 `stock` (stock superquadric) and `addon`.
@@ -149,6 +151,7 @@ def rotation_variables(
         dt_fraction=args.dt_fraction,
         revolutions=args.rotate * DRUM["rpm"] / 60.0,
         dump_every_s=args.rotate,
+        checkpoint_every_s=2 * args.rotate,  # one run, so that its Loop line and the summary cover the same steps
     )
 
 

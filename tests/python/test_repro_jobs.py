@@ -391,3 +391,10 @@ def test_the_planned_power_is_the_power_of_simulated_runs_with_each_points_own_s
         hits += found.p_greater() < alpha
     assert counts == [5, 3]
     assert hits / draws == pytest.approx(repro_plan.claim_power(rpm, sd, seeds, alpha), abs=0.03)
+
+
+def test_a_claim_without_scatter_between_seeds_is_planned_with_full_power():
+    from mk import repro_plan
+
+    claim = next(c for c in repro_plan.headline_claims() if c.name == "spheroids_mix_faster")
+    assert repro_plan.claim_power(claim, 0.0, 3, 0.025 / 4) == 1.0

@@ -52,7 +52,8 @@ namespace ContactModels
     }
 
     // Stores a solved wall contact: deltan, contact_point, the curvature (R_i; the wall's own is 0) and,
-    // with a declared potential, the force and torque per unit normal force, -grad(delta + delta/((b/a) R*) R*)
+    // with a normal model that supplies the weight w(delta, R*) of its potential, the force and torque per unit
+    // normal force, -grad(delta + w R*)
     // (superquadric_midway_wall_gradient.h). False, with zero overlap, if there is no contact or the
     // solve failed (counted).
     bool publishWallContact(SurfacesIntersectData & sidata, const sqmidway::WallContact & w,

@@ -10,7 +10,7 @@
    sidata fields
      reads  (pair): i, j, contact_history, v_i, v_j, omega_i, omega_j
                     (+ atom->x, quaternion, shape, blockiness, tag)
-     reads  (wall): i, radi, contact_history, v_i, omega_i; primitive walls:
+     reads  (wall): i, radi, v_i, omega_i; primitive walls:
                     primitive_wall_type, primitive_wall_param, primitive_wall_omega;
                     meshes: en, contact_point, mesh, j (the triangle), v_j
      writes (both): is_non_spherical = true, deltan (overlap), en (unit,
@@ -323,9 +323,10 @@ namespace ContactModels
     // and 2) with as many history values, which stock's check of their number lets through.
     void refuseHistoryLayout(double state)
     {
-      const int layout = static_cast<int>(state) / 10;
+      const int layout = std::isfinite(state) && std::fabs(state) < 1e6 ? static_cast<int>(state) / 10 : -1;
       char written[80];
-      if (layout > 0) snprintf(written, sizeof written, "of layout %d", layout);
+      if (layout < 0) snprintf(written, sizeof written, "or a corrupt file");
+      else if (layout > 0) snprintf(written, sizeof written, "of layout %d", layout);
       else snprintf(written, sizeof written, "whose history had no layout number");
       char msg[500];
       snprintf(msg, sizeof msg, "surface superquadric/midway: the contact history holds state %g, which is not "
