@@ -212,10 +212,61 @@ TEST(MeanCurvature, BlockyClosedFormAtBlockinessTwoIsTheEllipsoids) {
   }
 }
 
-TEST(MeanCurvature, UnequalOrLowBlockinessKeepsTheCentralDifferences) {
-  const Vec3 x = supportPointBody(makeShape(0.5, 0.7, 0.9, 4.0, 6.0), {0.3, -0.5, 0.8});
-  for (const Shape& s : {makeShape(0.5, 0.7, 0.9, 4.0, 6.0), makeShape(0.5, 0.7, 0.9, 2.5, 2.5)}) {
-    const Vec3 expected = detail::meanCurvatureGradientByDifferences(s, x), got = meanCurvatureGradientBody(s, x);
+TEST(MeanCurvature, TwoBlockinessCurvatureGradientInClosedFormEqualsCentralDifferences) {
+  // n1 != n2 with n1 >= 3 and n2 = 2 or >= 3 (cylinders, rounded cylinders, plates with round edges): the
+  // closed form (detail::nestedBlockinessCurvatureGradient) against the central differences it replaces,
+  // and their Richardson extrapolation, as for one blockiness above.
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
+  const double blockiness[][2] = {{4, 2}, {8, 2}, {3, 2}, {6, 3}, {3, 6}, {4, 8}, {10, 4}, {5.5, 3.5}};
+  double worst = 0.0, worstExtrapolated = 0.0;
+  for (int k = 0; k < 800; ++k) {
+    const double n1 = blockiness[k % 8][0], n2 = blockiness[k % 8][1];
+    const Shape s = makeShape(axis(rng), axis(rng), axis(rng), n1, n2);
+    const Vec3 x = (k % 3 == 0 ? 1.0 : scale(rng)) * supportPointBody(s, {u(rng), u(rng), u(rng)});
+    Vec3 closed;
+    ASSERT_TRUE(detail::nestedBlockinessCurvatureGradient(s, x, closed)) << n1 << " " << n2 << " shape " << k;
+    EXPECT_EQ(meanCurvatureGradientBody(s, x).x, closed.x);  // the dispatch takes it
+    const Vec3 differences = detail::meanCurvatureGradientByDifferences(s, x);
+    const double typical = norm(differences) + std::fabs(meanCurvatureBody(s, x)) / s.volumeEquivalentRadius;
+    EXPECT_NEAR(norm(closed - differences), 0.0, 1e-5 * typical) << n1 << " " << n2 << " shape " << k;
+    worst = std::max(worst, norm(closed - differences) / typical);
+    const Vec3 extrapolated = (1.0 / 99.0) * (100.0 * differences - detail::meanCurvatureGradientByDifferences(s, x, 1e-4));
+    EXPECT_NEAR(norm(closed - extrapolated), 0.0, 1e-9 * typical) << n1 << " " << n2 << " shape " << k;
+    worstExtrapolated = std::max(worstExtrapolated, norm(closed - extrapolated) / typical);
+  }
+  std::printf("two-blockiness curvature gradient: closed form vs central differences, largest relative difference"
+              " %.2e (%.2e against their Richardson extrapolation)\n",
+              worst, worstExtrapolated);
+}
+
+TEST(MeanCurvature, TwoBlockinessClosedFormAtOneBlockinessIsTheFlatNormsOwn) {
+  // Independent of the differences: with n1 = n2 the nested closed form must give the one-blockiness
+  // closed form (a different formula, from the flat norm's diagonal Hessian).
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> axis(0.2, 2.0), u(-1.0, 1.0), scale(0.5, 1.5);
+  for (int k = 0; k < 200; ++k) {
+    const double n = 3.0 + k % 6;
+    const Shape s = makeShape(axis(rng), axis(rng), axis(rng), n, n);
+    const Vec3 x = scale(rng) * supportPointBody(s, {u(rng), u(rng), u(rng)});
+    Vec3 nested;
+    ASSERT_TRUE(detail::nestedBlockinessCurvatureGradient(s, x, nested));
+    const Vec3 flat = detail::equalBlockinessCurvatureGradient(s, x);
+    EXPECT_NEAR(norm(nested - flat), 0.0, 1e-11 * norm(flat)) << "n " << n << " shape " << k;
+  }
+}
+
+TEST(MeanCurvature, BlockinessBelowThreeAndTheZAxisKeepTheCentralDifferences) {
+  // a blockiness in (2, 3) has unbounded third derivatives; on the z axis u^(p-3) is 0/0 in the closed form
+  const Shape rounded = makeShape(0.5, 0.7, 0.9, 4.0, 6.0);
+  const Vec3 onAxis = supportPointBody(rounded, {0.0, 0.0, 1.0});
+  Vec3 unused;
+  EXPECT_FALSE(detail::nestedBlockinessCurvatureGradient(rounded, onAxis, unused));
+  const Vec3 x = supportPointBody(rounded, {0.3, -0.5, 0.8});
+  const std::pair<Shape, Vec3> cases[] = {{makeShape(0.5, 0.7, 0.9, 2.5, 2.5), x}, {makeShape(0.5, 0.7, 0.9, 4.0, 2.5), x},
+                                          {makeShape(0.5, 0.7, 0.9, 2.5, 4.0), x}, {rounded, onAxis}};
+  for (const auto& [s, at] : cases) {
+    const Vec3 expected = detail::meanCurvatureGradientByDifferences(s, at), got = meanCurvatureGradientBody(s, at);
     EXPECT_EQ(got.x, expected.x);
     EXPECT_EQ(got.y, expected.y);
     EXPECT_EQ(got.z, expected.z);

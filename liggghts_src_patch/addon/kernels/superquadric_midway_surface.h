@@ -200,12 +200,87 @@ inline Vec3 equalBlockinessCurvatureGradient(const Shape& shape, const Vec3& x) 
     gradient[k] = (2.0 * g[k] * h[k] * (traceH - h[k]) + t[k] * (g2 - g[k] * g[k]) - 3.0 * N * g[k] * h[k] / g2) * scale;
   return gradient;
 }
+// The same in closed form for two blockinesses, from the level sets of the shape function's
+//   f = u^p + w,  u = |s_1|^n2 + |s_2|^n2,  p = n1 / n2,  w = |s_3|^n1   (s_k = x_k / a_k),
+// with g, H and T its first, second and third derivatives in x (H and T are zero between the x-y block
+// and z; within the block P = u^p has P_ijk = p(p-1)(p-2) u^(p-3) u_i u_j u_k + p(p-1) u^(p-2) (u_ij u_k +
+// u_ik u_j + u_jk u_i) + p u^(p-1) u_ijk, u's own derivatives being diagonal):
+//   K = N / (2 |g|^3),  N = |g|^2 tr H - g.Hg,
+//   dK/dx_m = (2 (Hg)_m tr H + |g|^2 sum_i T_iim - 2 (H Hg)_m - sum_ij g_i g_j T_ijm - 3 N (Hg)_m / |g|^2) / (2 |g|^3).
+// f is homogeneous of degree n1, so K is of degree -1 and its gradient of degree -2: it is evaluated at
+// x / m, m = max_k |s_k|, and divided by m^2. Bounded where n1 >= 3 and n2 = 2 or n2 >= 3 (nestedClosedForm);
+// off the z axis only (u > 0). Returns false where it does not apply or a value is not finite.
+inline bool nestedClosedForm(double n1, double n2) { return n1 >= 3.0 && (n2 == 2.0 || n2 >= 3.0); }
+inline bool nestedBlockinessCurvatureGradient(const Shape& shape, const Vec3& x, Vec3& gradient) {
+  const double n1 = shape.n1, n2 = shape.n2, p = n1 / n2, axes[3] = {shape.a, shape.b, shape.c};
+  const double s[3] = {x.x / axes[0], x.y / axes[1], x.z / axes[2]};
+  const double m = std::max({std::fabs(s[0]), std::fabs(s[1]), std::fabs(s[2])});
+  if (!(m > 0.0) || !nestedClosedForm(n1, n2)) return false;
+  // d^j/dx^j of |x / a|^n at v = |x / a| (j = 1, 2, 3), with the sign of x on the odd ones
+  const auto derivatives = [](double v, double sign, double n, double a, double out[3]) {
+    const double third = n == 2.0 ? 0.0 : (n == 3.0 ? 1.0 : power(v, n - 3.0));  // v^(n-3)
+    const double second = n == 2.0 ? 1.0 : third * v;
+    out[0] = n * sign * second * v / a;
+    out[1] = n * (n - 1.0) * second / (a * a);
+    out[2] = n * (n - 1.0) * (n - 2.0) * sign * third / (a * a * a);
+  };
+  double du[2][3], dw[3];  // du[k]: derivatives of |s_k|^n2 along x_k; dw: of |s_3|^n1 along z
+  double u = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const double v = std::fabs(s[k]) / m, sign = s[k] > 0.0 ? 1.0 : (s[k] < 0.0 ? -1.0 : 0.0);
+    derivatives(v, sign, n2, axes[k], du[k]);
+    u += power(v, n2);
+  }
+  const double v3 = std::fabs(s[2]) / m;
+  derivatives(v3, s[2] > 0.0 ? 1.0 : (s[2] < 0.0 ? -1.0 : 0.0), n1, axes[2], dw);
+  if (!(u > 0.0)) return false;  // on the z axis u^(p-3) is unbounded, and its limit is left to the differences
+  const double up1 = power(u, p - 1.0), up2 = up1 / u, up3 = up2 / u;  // u^(p-1), u^(p-2), u^(p-3)
+  const double c1 = p * up1, c2 = p * (p - 1.0) * up2, c3 = p * (p - 1.0) * (p - 2.0) * up3;
+  double g[3], H[3][3] = {}, T[3][3][3] = {};
+  const double ui[2] = {du[0][0], du[1][0]};
+  for (int i = 0; i < 2; ++i) {
+    g[i] = c1 * ui[i];
+    for (int j = 0; j < 2; ++j) {
+      H[i][j] = c2 * ui[i] * ui[j] + (i == j ? c1 * du[i][1] : 0.0);
+      for (int k = 0; k < 2; ++k) {
+        const double uij = i == j ? du[i][1] : 0.0, uik = i == k ? du[i][1] : 0.0, ujk = j == k ? du[j][1] : 0.0;
+        const double uijk = i == j && j == k ? du[i][2] : 0.0;
+        T[i][j][k] = c3 * ui[i] * ui[j] * ui[k] + c2 * (uij * ui[k] + uik * ui[j] + ujk * ui[i]) + c1 * uijk;
+      }
+    }
+  }
+  g[2] = dw[0];
+  H[2][2] = dw[1];
+  T[2][2][2] = dw[2];
+  double Hg[3], HHg[3], g2 = 0.0, traceH = 0.0, gHg = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    Hg[i] = H[i][0] * g[0] + H[i][1] * g[1] + H[i][2] * g[2];
+    g2 += g[i] * g[i];
+    traceH += H[i][i];
+  }
+  for (int i = 0; i < 3; ++i) {
+    HHg[i] = H[i][0] * Hg[0] + H[i][1] * Hg[1] + H[i][2] * Hg[2];
+    gHg += g[i] * Hg[i];
+  }
+  const double N = g2 * traceH - gHg, scale = 1.0 / (2.0 * g2 * std::sqrt(g2) * m * m);
+  for (int k = 0; k < 3; ++k) {
+    double traceT = 0.0, gTg = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      traceT += T[i][i][k];
+      for (int j = 0; j < 3; ++j) gTg += g[i] * g[j] * T[i][j][k];
+    }
+    gradient[k] = (2.0 * Hg[k] * traceH + g2 * traceT - 2.0 * HHg[k] - gTg - 3.0 * N * Hg[k] / g2) * scale;
+  }
+  return isFinite(gradient);
+}
 }  // namespace detail
 
 // Gradient of the mean curvature in the body frame. Spheres and ellipsoids in closed form: their level
 // sets are those of x^T M x, M = diag(a^-2, b^-2, c^-2), so grad K = M dK/du at u = M x. One blockiness
-// n1 = n2 >= 3 in closed form too (detail::equalBlockinessCurvatureGradient); other shapes (n1 != n2,
-// or n < 3, where it needs the third derivatives of the nested gauge) by central differences.
+// n1 = n2 >= 3 in closed form too (detail::equalBlockinessCurvatureGradient), and two where
+// detail::nestedClosedForm holds off the z axis (detail::nestedBlockinessCurvatureGradient); the other
+// shapes (a blockiness in (2, 3), where the third derivatives are unbounded) and the z axis by central
+// differences.
 inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
   if (shape.path != ShapePath::GENERAL) {
     const Vec3 m{1.0 / (shape.a * shape.a), 1.0 / (shape.b * shape.b), 1.0 / (shape.c * shape.c)};
@@ -214,6 +289,8 @@ inline Vec3 meanCurvatureGradientBody(const Shape& shape, const Vec3& x) {
     return {m.x * dKdu.x, m.y * dKdu.y, m.z * dKdu.z};
   }
   if (shape.n1 == shape.n2 && shape.n1 >= 3.0) return detail::equalBlockinessCurvatureGradient(shape, x);
+  Vec3 closed;
+  if (detail::nestedBlockinessCurvatureGradient(shape, x, closed)) return closed;
   return detail::meanCurvatureGradientByDifferences(shape, x);
 }
 
