@@ -30,6 +30,7 @@ from mk.spec import DECKS, DRUM_DECKS, REPO, Job, check_variables
 from postprocess.run_info import RUN_INFO, run_info_dt
 
 CPU_SEGMENTS = "cpu_segments.txt"  # per job: CPU seconds of each earlier, interrupted invocation
+RUNNING = ".running"  # per job: locked by the job list that runs it
 
 
 # ---------------------------------------------------------------- one deck run
@@ -295,8 +296,9 @@ def write_json(path: Path, data: dict) -> None:
 
 def run_job(
     job: Job, folder: Path, np_ranks: int, analyse, tag: str = "joblist", lengthen=None, binary: Path = LIGGGHTS
-) -> None:
-    """Runs one job in folder/<job name> unless its result.json exists, then writes result.json:
+) -> bool:
+    """Runs one job in folder/<job name> unless its result.json exists or another job list is running it
+    (a lock on its RUNNING file, so that job lists side by side share one list), then writes result.json:
     ``analyse(job, job_dir, wall_time) -> dict`` plus cpu_time_s (all invocations of the job) and
     resumed_at_rotate (it started from a settled bed of an earlier invocation). A stopped or failed
     invocation adds its CPU time to the job's CPU_SEGMENTS and raises.
@@ -306,14 +308,26 @@ def run_job(
     checkpoint), or None once it has run long enough. It is asked before each run and after it, so a
     finished job that should run longer is reopened: its result moves to PREVIOUS_RESULT until the longer
     run finishes, and its CPU and wall time carry over. ``analyse`` gets the job as listed, not the
-    lengthened one (a study fits every job over the same window)."""
+    lengthened one (a study fits every job over the same window). True when the job has its result."""
     job_dir = folder / job.name
+    job_dir.mkdir(parents=True, exist_ok=True)
+    with open(job_dir / RUNNING, "w") as running:
+        try:
+            fcntl.flock(running, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            print(f"{tag}: {job.name}: another job list is running it, skipped", flush=True)
+            return False
+        _run_job(job, job_dir, np_ranks, analyse, tag, lengthen, binary)
+    return True
+
+
+def _run_job(job: Job, job_dir: Path, np_ranks: int, analyse, tag: str, lengthen, binary: Path) -> None:
+    """run_job's work, under its lock."""
     done, previous = job_dir / "result.json", job_dir / PREVIOUS_RESULT
     longer = lengthen(job, job_dir) if lengthen and done.exists() else None
     if done.exists() and longer is None:
         print(f"{tag}: {job.name}: done, skipped")
         return
-    job_dir.mkdir(parents=True, exist_ok=True)
     if done.exists():  # reopened: its CPU time so far is the finished total
         (job_dir / CPU_SEGMENTS).write_text(f"{json.loads(done.read_text())['cpu_time_s']:.3f}\n")
         os.replace(done, previous)

@@ -112,7 +112,7 @@ def main(argv=None) -> None:
             if not fits(job, RESULTS / job.name, args.np, until, costs):
                 print(f"repro: {job.name}: would not finish before --until, left for later", flush=True)
                 return
-            joblist.run_job(
+            finished = joblist.run_job(
                 job,
                 RESULTS,
                 args.np,
@@ -121,6 +121,8 @@ def main(argv=None) -> None:
                 lengthen=repro_jobs.run_until_reached,
                 binary=binary,
             )
+            if not finished:
+                return  # another job list runs it, and keeps it
             kept = repro_jobs.keep(job, RESULTS / job.name, KEPT)
             print(f"repro: {job.name}: kept in {os.path.relpath(kept, REPO)}", flush=True)
 

@@ -1,6 +1,7 @@
 """mk/joblist.py and mk/spec.py: job names, resume points and shared beds, deck variables, selection,
 the CPU time of a job over its invocations and the time step (no LIGGGHTS run; fake job folders)."""
 
+import fcntl
 import json
 import os
 import shutil
@@ -325,3 +326,17 @@ def test_the_processor_grid_is_that_of_the_logs_last_run(tmp_path):
     log.write_text("no grid line\n")
     assert joblist.processor_grid(log) is None
     assert joblist.processor_grid(tmp_path / "missing.log") is None
+
+
+def test_two_job_lists_side_by_side_never_run_the_same_job(tmp_path, monkeypatch, capsys):
+    job = jobs_abc()[0]
+    (tmp_path / job.name).mkdir()
+    calls = []
+    monkeypatch.setattr(joblist, "run_deck", lambda *args: calls.append(args) or 1.0)
+    with open(tmp_path / job.name / joblist.RUNNING, "w") as other:  # another job list holds the job
+        fcntl.flock(other, fcntl.LOCK_EX)
+        assert joblist.run_job(job, tmp_path, 1, analyse=lambda *args: {}) is False
+    assert calls == [] and not (tmp_path / job.name / "result.json").exists()
+    assert "another job list is running it, skipped" in capsys.readouterr().out
+    assert joblist.run_job(job, tmp_path, 1, analyse=lambda *args: {}) is True  # released: it runs
+    assert len(calls) == 1 and (tmp_path / job.name / "result.json").exists()
