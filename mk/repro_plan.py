@@ -1,5 +1,6 @@
 """The repro job list in run order: the stiffness check first, then, once it has chosen E, the minimal
-conclusive set (the four headline claims' points) with as many seeds as the power analysis asks, then
+conclusive set (the four headline claims' points) with as many seeds as the power analysis asks, claim by
+claim, the one with the least CPU left first (claims_first), then
 the secondary claims' points (the energy claims' at the E chosen for them), then the stiffness check's
 shapes once at the paper's 1 GPa, then (for a cluster) the rest of the paper's grid.
 
@@ -272,8 +273,11 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
                 if E is None:
                     continue
                 points = repro_claims.claim_points(family, kind)
-                listed = [point_job(p, E, k) for p in points for k in range(1, seeds.get(p, most) + 1)]
-                jobs += repro_jobs.cheapest_first(listed, estimate)
+                listed = [(p, point_job(p, E, k)) for p in points for k in range(1, seeds.get(p, most) + 1)]
+                if family == repro_claims.HEADLINE:
+                    jobs += claims_first(listed, headline_claims(), estimate, kept)
+                else:
+                    jobs += repro_jobs.cheapest_first([job for _, job in listed], estimate)
     jobs += repro_jobs.cheapest_first(repro_jobs.paper_stiffness_jobs(), estimate)
     if grid:
         E = grid_E or mixing or repro_claims.STIFFNESS_REFERENCE_E
@@ -284,6 +288,23 @@ def job_list(kept: Path, grid: bool = False, grid_E: float | None = None) -> lis
     for job in jobs:
         unique.setdefault(job.name, job)
     return list(unique.values())
+
+
+def claims_first(listed: list, claims: list, estimate, kept: Path) -> list:
+    """The headline claims' jobs (listed: (point, job) pairs), the claim with the least CPU left to run first,
+    so that a verdict comes as soon as it can; each claim's jobs cheapest first (round-robin over seeds), and
+    a job an earlier claim lists is not listed again. Points of no claim come last."""
+
+    def left(claim) -> float:
+        points = claim.points()
+        return sum(estimate(job) for p, job in listed if p in points and not (kept / job.name / "result.json").exists())
+
+    ordered, seen = [], set()
+    for claim in sorted(claims, key=left) + [None]:
+        mine = [job for p, job in listed if (claim is None or p in claim.points()) and job.name not in seen]
+        ordered += repro_jobs.cheapest_first(mine, estimate)
+        seen.update(job.name for job in mine)
+    return ordered
 
 
 def plan_table(jobs: list, kept: Path) -> pd.DataFrame:

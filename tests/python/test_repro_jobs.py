@@ -398,3 +398,31 @@ def test_a_claim_without_scatter_between_seeds_is_planned_with_full_power():
 
     claim = next(c for c in repro_plan.headline_claims() if c.name == "spheroids_mix_faster")
     assert repro_plan.claim_power(claim, 0.0, 3, 0.025 / 4) == 1.0
+
+
+def test_the_headline_claim_with_the_least_left_to_run_comes_first(tmp_path):
+    from mk import repro_claims, repro_plan
+
+    claims = repro_plan.headline_claims()
+    fill = next(c for c in claims if c.name == "rate_falls_with_fill")
+    listed = [(p, repro_plan.point_job(p, 1e8, k)) for p in repro_claims.minimal_points() for k in (1, 2, 3)]
+    # every job costs 1 and none is kept: the fill claim (4 points) is the cheapest to finish, but the
+    # spheroid claim (3 points) is cheaper still
+    ordered = repro_plan.claims_first(listed, claims, lambda job: 1.0, tmp_path)
+    assert sorted(job.name for job in ordered) == sorted(job.name for _, job in listed), "each job once"
+    spheroids = next(c for c in claims if c.name == "spheroids_mix_faster")
+    first = {repro_plan.point_job(p, 1e8, k).name for p in spheroids.points() for k in (1, 2, 3)}
+    assert {job.name for job in ordered[: len(first)]} == first
+    # with the spheres' runs kept, the fill claim has the least left: only its two points at 8 % and σ 1.5
+    for p, job in listed:
+        if p in (repro_claims.Point(1.0), repro_claims.Point(1.5), repro_claims.Point(1.0, 30, repro_claims.FILL_8)):
+            (tmp_path / job.name).mkdir()
+            (tmp_path / job.name / "result.json").write_text("{}")
+    ordered = repro_plan.claims_first(listed, claims, lambda job: 1.0, tmp_path)
+    names = [job.name for job in ordered if not (tmp_path / job.name / "result.json").exists()]
+    fill_left = {
+        job.name for p, job in listed if p in fill.points() and not (tmp_path / job.name / "result.json").exists()
+    }
+    assert (
+        set(names[: len(fill_left)]) == fill_left == {f"drum_sigma1.5_rpm30_D160mm_E100MPa_seed{k}" for k in (1, 2, 3)}
+    )
