@@ -110,7 +110,8 @@ def blocks(kept: Path, table: pd.DataFrame, decided, claims_table, costs, figure
     cpu_h = table["cpu_time_s"].sum() / 3600 if len(table) else 0.0
     rate = decided.rate
     found["status"] = (
-        f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours (np 2, as recorded).\n"
+        f"- Kept runs: **{len(table)}** (`docs/repro/runs/`), {cpu_h:.1f} CPU hours "
+        "(the CPU time of all its ranks, as each run recorded it).\n"
         f"- Headline rate statistic: `{rate}` (the least scatter between seeds in the stiffness check's runs, table"
         " below; it stays as chosen once the check has all its seeds).\n"
         + stiffness_text(decided.E)
